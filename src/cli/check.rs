@@ -1,0 +1,111 @@
+//! `armviz check`.
+
+use serde::{Deserialize, Serialize};
+
+use super::CliError;
+use super::jsonl::{LineOutcome, joint_vector, process};
+use crate::collision::{Ball, CollisionWorld, PairDistance};
+use crate::scene::Scene;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CheckRequest {
+    q: Vec<f64>,
+    obstacles: Option<Vec<BallRequest>>,
+    clearance: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BallRequest {
+    center: [f64; 3],
+    radius: f64,
+}
+
+#[derive(Serialize)]
+struct Pair {
+    cylinder: usize,
+    obstacle: usize,
+}
+
+#[derive(Serialize)]
+struct PairWithDistance {
+    cylinder: usize,
+    obstacle: usize,
+    distance: f64,
+}
+
+impl From<PairDistance> for PairWithDistance {
+    fn from(p: PairDistance) -> Self {
+        Self {
+            cylinder: p.cylinder,
+            obstacle: p.obstacle,
+            distance: p.distance,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct CheckAnswer {
+    q: Vec<f64>,
+    min_distance: Option<f64>,
+    collides: bool,
+    closest: Option<Pair>,
+    /// Every pair under the clearance (an addition to the contract's keys).
+    colliding: Vec<PairWithDistance>,
+}
+
+pub fn check(scene: &Scene) -> Result<(), CliError> {
+    let scene_world = scene.collision_world();
+    process(|req: CheckRequest| {
+        joint_vector(&req.q, scene.robot.dof(), "q")?;
+        let clearance = match req.clearance {
+            Some(c) if !c.is_finite() || c < 0.0 => {
+                return Err(format!("clearance = {c} must be a finite number >= 0"));
+            }
+            Some(c) => c,
+            None => scene.clearance,
+        };
+        let world = match &req.obstacles {
+            None if clearance == scene.clearance => None,
+            None => Some(CollisionWorld::new(
+                scene.robot.clone(),
+                scene_world.obstacles().to_vec(),
+                &scene.ignored_obstacles(),
+                clearance,
+            )),
+            Some(balls) => {
+                let mut list = Vec::with_capacity(balls.len());
+                for (i, b) in balls.iter().enumerate() {
+                    if b.center.iter().any(|v| !v.is_finite()) {
+                        return Err(format!("obstacles[{i}].center is not finite"));
+                    }
+                    if !b.radius.is_finite() || b.radius <= 0.0 {
+                        return Err(format!("obstacles[{i}].radius = {} must be > 0", b.radius));
+                    }
+                    list.push(Ball {
+                        center: b.center,
+                        radius: b.radius,
+                    });
+                }
+                Some(CollisionWorld::new(
+                    scene.robot.clone(),
+                    crate::collision::balls(&list),
+                    &[],
+                    clearance,
+                ))
+            }
+        };
+        let report = world.as_ref().unwrap_or(&scene_world).check(&req.q);
+        Ok(LineOutcome::Output(CheckAnswer {
+            min_distance: report.min_distance(),
+            collides: report.collides(),
+            closest: report.closest.map(|p| Pair {
+                cylinder: p.cylinder,
+                obstacle: p.obstacle,
+            }),
+            colliding: report.colliding.iter().copied().map(Into::into).collect(),
+            q: req.q,
+        }))
+    })
+}

@@ -1,0 +1,147 @@
+//! The command line of CONTRACT.md. Exit status: 0 success, 1 the job could not be done,
+//! 2 bad input; every failure prints one line on stderr.
+
+mod check;
+mod jsonl;
+mod kinematics;
+mod plan;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use crate::scene::{Scene, builtin_scene};
+
+/// A failure with its exit status.
+#[derive(Debug)]
+pub struct CliError {
+    pub code: u8,
+    pub message: String,
+}
+
+impl CliError {
+    /// Exit 2: the input is wrong.
+    pub fn input(message: impl Into<String>) -> Self {
+        Self {
+            code: 2,
+            message: message.into(),
+        }
+    }
+
+    /// Exit 1: the input is fine but the job cannot be done.
+    pub fn job(message: impl Into<String>) -> Self {
+        Self {
+            code: 1,
+            message: message.into(),
+        }
+    }
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "armviz",
+    version,
+    about = "Robot-arm obstacle avoidance and trajectory planning, visualised",
+    args_conflicts_with_subcommands = true
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// Scene to open in the window (default: the built-in seed scene).
+    scene: Option<PathBuf>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Open the window on a scene.
+    Gui { scene: Option<PathBuf> },
+    /// Forward kinematics and Jacobian of JSON Lines `{"q":[..]}` from stdin.
+    Fk {
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
+    /// Collision distances of JSON Lines `{"q":[..], "obstacles"?:[..], "clearance"?:c}`.
+    Check {
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
+    /// Inverse kinematics of JSON Lines `{"position":[3], "rotation":[[3]x3], "near"?:[..]}`.
+    Ik {
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
+    /// Plan a scene: path, shortened waypoints, trajectory and statistics as JSON.
+    Plan {
+        scene: PathBuf,
+        /// rrt (the seed's), rrt-connect or rrt-star; default: the scene's.
+        #[arg(long)]
+        planner: Option<String>,
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Write the plan here instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Fill in plan_ms and smooth_ms (otherwise 0, so output is reproducible byte for byte).
+        #[arg(long)]
+        timings: bool,
+    },
+}
+
+/// Loads `--scene`, or the built-in seed scene.
+fn scene_or_seed(path: Option<&PathBuf>) -> Result<Scene, CliError> {
+    match path {
+        Some(p) => Scene::load(p).map_err(|e| CliError::input(e.to_string())),
+        None => Ok(builtin_scene("seed").expect("the seed scene is built in")),
+    }
+}
+
+fn dispatch(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Some(Command::Fk { scene }) => kinematics::fk(&scene_or_seed(scene.as_ref())?),
+        Some(Command::Ik { scene }) => kinematics::ik(&scene_or_seed(scene.as_ref())?),
+        Some(Command::Check { scene }) => check::check(&scene_or_seed(scene.as_ref())?),
+        Some(Command::Plan {
+            scene,
+            planner,
+            seed,
+            out,
+            timings,
+        }) => plan::plan(&plan::PlanArgs {
+            scene,
+            planner,
+            seed,
+            out,
+            timings,
+        }),
+        Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),
+        None => gui(cli.scene),
+    }
+}
+
+fn gui(scene: Option<PathBuf>) -> Result<(), CliError> {
+    let scene = scene_or_seed(scene.as_ref())?;
+    Err(CliError::job(format!(
+        "the window is not built yet; scene `{}` is valid. Use `armviz fk|check|ik` meanwhile",
+        scene.name
+    )))
+}
+
+/// Runs the command line and returns the process exit status.
+pub fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) => {
+            let code = if err.use_stderr() { 2 } else { 0 };
+            let _ = err.print();
+            return ExitCode::from(code);
+        }
+    };
+    match dispatch(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("armviz: {}", err.message);
+            ExitCode::from(err.code)
+        }
+    }
+}

@@ -1,0 +1,94 @@
+//! `armviz plan`: the plan JSON of CONTRACT.md.
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::CliError;
+use crate::plan::{Algorithm, path_length};
+use crate::scene::{Planned, Scene};
+
+#[derive(Serialize)]
+struct Stats {
+    planner: String,
+    iterations: u64,
+    nodes: u64,
+    collision_checks: u64,
+    edges_proven: u64,
+    plan_ms: f64,
+    smooth_ms: f64,
+    path_length: f64,
+    waypoints_length: f64,
+    seed: u64,
+}
+
+#[derive(Serialize)]
+struct PlanJson<'a> {
+    path: &'a [Vec<f64>],
+    waypoints: &'a [Vec<f64>],
+    goal: &'a [f64],
+    stats: Stats,
+}
+
+/// Options of `armviz plan` besides the scene.
+pub struct PlanArgs {
+    pub scene: PathBuf,
+    pub planner: Option<String>,
+    pub seed: Option<u64>,
+    pub out: Option<PathBuf>,
+    pub timings: bool,
+}
+
+pub fn load_with_overrides(args: &PlanArgs) -> Result<Scene, CliError> {
+    let mut scene = Scene::load(&args.scene).map_err(|e| CliError::input(e.to_string()))?;
+    if let Some(p) = &args.planner {
+        scene.planner.algorithm = p
+            .parse::<Algorithm>()
+            .map_err(|e| CliError::input(format!("--planner: {e}")))?;
+    }
+    if let Some(seed) = args.seed {
+        scene.planner.seed = seed;
+    }
+    Ok(scene)
+}
+
+fn to_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, CliError> {
+    let stats = &planned.search.stats;
+    let json = PlanJson {
+        path: &planned.path,
+        waypoints: &planned.waypoints,
+        goal: &planned.goal,
+        stats: Stats {
+            planner: scene.planner.algorithm.name().to_string(),
+            iterations: stats.iterations,
+            nodes: stats.nodes,
+            collision_checks: stats.collision_checks,
+            edges_proven: stats.edges,
+            // Times vary run to run; they are written only on request so that the same scene
+            // and seed give byte-identical output.
+            plan_ms: if timings { planned.plan_ms } else { 0.0 },
+            smooth_ms: 0.0,
+            path_length: path_length(&planned.path),
+            waypoints_length: path_length(&planned.waypoints),
+            seed: scene.planner.seed,
+        },
+    };
+    serde_json::to_string_pretty(&json).map_err(|e| CliError::job(format!("cannot encode the plan: {e}")))
+}
+
+pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
+    let scene = load_with_overrides(args)?;
+    let planned = scene.plan().map_err(|(failure, _)| CliError {
+        code: failure.exit_code(),
+        message: format!("{}: {}", args.scene.display(), failure.describe(&scene)),
+    })?;
+    let text = to_json(&scene, &planned, args.timings)?;
+    match &args.out {
+        Some(path) => std::fs::write(path, text + "\n")
+            .map_err(|e| CliError::job(format!("{}: cannot write: {e}", path.display()))),
+        None => {
+            println!("{text}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,34 @@
+//! World-space shapes: the robot's cylinders once posed, and the obstacles.
+
+use nalgebra::{Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// A solid ball obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Ball {
+    pub center: [f64; 3],
+    pub radius: f64,
+}
+
+impl Ball {
+    pub fn center_point(&self) -> Point3<f64> {
+        Point3::from(self.center)
+    }
+}
+
+/// An obstacle shape. Adding a shape means one more variant and one distance function in
+/// `distance/`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Obstacle {
+    Ball(Ball),
+}
+
+/// A solid finite cylinder in world space: the disc centres `base` and `base + axis * length`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PosedCylinder {
+    pub base: Point3<f64>,
+    /// Unit axis direction.
+    pub axis: Vector3<f64>,
+    pub length: f64,
+    pub radius: f64,
+}

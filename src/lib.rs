@@ -1,0 +1,5 @@
+pub mod cli;
+pub mod collision;
+pub mod plan;
+pub mod robot;
+pub mod scene;

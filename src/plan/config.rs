@@ -1,0 +1,91 @@
+//! What a planning query asks for.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// The planners of CONTRACT.md.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Algorithm {
+    /// The seed's RRT: each extension is steered toward the goal by Kp.
+    Rrt,
+    RrtConnect,
+    RrtStar,
+}
+
+impl Algorithm {
+    pub const ALL: [Algorithm; 3] = [Algorithm::Rrt, Algorithm::RrtConnect, Algorithm::RrtStar];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Rrt => "rrt",
+            Algorithm::RrtConnect => "rrt-connect",
+            Algorithm::RrtStar => "rrt-star",
+        }
+    }
+}
+
+impl fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Algorithm {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Algorithm::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| format!("unknown planner `{s}`, expected rrt, rrt-connect or rrt-star"))
+    }
+}
+
+/// The seed's per-joint goal tolerance, in multiples of ten steps (SEED.md §3); joints past the
+/// sixth reuse the last factor.
+pub const SEED_GOAL_FACTORS: [f64; 6] = [2.0, 2.0, 2.0, 20.0, 15.0, 15.0];
+
+/// Parameters of one planning query.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerConfig {
+    pub algorithm: Algorithm,
+    /// Joint-space step in radians (the seed's angle step).
+    pub step: f64,
+    /// The seed RRT's goal attraction weight.
+    pub kp: f64,
+    pub max_iterations: u64,
+    pub seed: u64,
+    /// Probability of sampling the goal instead of a uniform sample.
+    pub goal_bias: f64,
+    /// Longest extension of RRT-Connect and RRT*, radians (edges are proven, so it can be long).
+    pub range: f64,
+    /// RRT*: stop improving after this many milliseconds (None: only the iteration budget).
+    pub time_budget_ms: Option<f64>,
+}
+
+/// Largest iteration budget a query may ask for; bounds memory (the event log) and time.
+pub const MAX_ITERATIONS: u64 = 10_000_000;
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            algorithm: Algorithm::Rrt,
+            step: 0.2_f64.to_radians(),
+            kp: 1.5,
+            max_iterations: 15_000,
+            seed: 1,
+            goal_bias: 0.0,
+            range: 20.0_f64.to_radians(),
+            time_budget_ms: None,
+        }
+    }
+}
+
+impl PlannerConfig {
+    /// The seed's goal tolerance per joint: `step * 10 * factor`.
+    pub fn goal_tolerance(&self, dof: usize) -> Vec<f64> {
+        (0..dof)
+            .map(|j| self.step * 10.0 * SEED_GOAL_FACTORS[j.min(SEED_GOAL_FACTORS.len() - 1)])
+            .collect()
+    }
+}

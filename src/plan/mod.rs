@@ -1,0 +1,63 @@
+//! Sampling-based planners in joint space, their replayable event log and path shortening.
+
+mod config;
+mod connect;
+mod events;
+mod goal;
+mod nearest;
+mod rrt;
+mod search;
+mod shortcut;
+mod star;
+
+pub use config::{Algorithm, MAX_ITERATIONS, PlannerConfig, SEED_GOAL_FACTORS};
+pub use events::{Event, EventLog, NO_NODE, Outcome, Rewire, TreeSnapshot};
+pub use goal::{GoalError, GoalSpec, resolve_goal};
+pub use nearest::NearestIndex;
+pub use search::{Failure, Prover, Sampler, SearchResult, SearchStats, distance};
+pub use shortcut::{path_length, shorten};
+
+use crate::collision::CollisionWorld;
+
+/// Random shortcut attempts after the greedy pass.
+pub const SHORTCUT_ROUNDS: usize = 200;
+
+/// Refuses endpoints outside the limits or in collision.
+fn check_endpoints(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Result<(), Failure> {
+    let robot = world.robot();
+    let outside = |q: &[f64]| {
+        q.iter()
+            .zip(&robot.links)
+            .position(|(v, l)| *v < l.limits[0] || *v > l.limits[1])
+    };
+    if let Some(j) = outside(start) {
+        return Err(Failure::StartOutsideLimits(j));
+    }
+    if let Some(j) = outside(goal) {
+        return Err(Failure::GoalOutsideLimits(j));
+    }
+    if let Some(pair) = world.check(start).colliding.first() {
+        return Err(Failure::StartCollides(*pair, world.clearance()));
+    }
+    if let Some(pair) = world.check(goal).colliding.first() {
+        return Err(Failure::GoalCollides(*pair, world.clearance()));
+    }
+    Ok(())
+}
+
+/// Runs the configured planner from `start` to `goal`.
+pub fn search(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &PlannerConfig) -> SearchResult {
+    if let Err(failure) = check_endpoints(world, start, goal) {
+        return SearchResult {
+            path: Err(failure),
+            log: EventLog::new(start.len()),
+            stats: SearchStats::default(),
+            cost_history: Vec::new(),
+        };
+    }
+    match config.algorithm {
+        Algorithm::Rrt => rrt::seed_rrt(world, start, goal, config),
+        Algorithm::RrtConnect => connect::rrt_connect(world, start, goal, config),
+        Algorithm::RrtStar => star::rrt_star(world, start, goal, config),
+    }
+}

@@ -1,0 +1,205 @@
+//! Nearest-neighbour index over joint vectors: an incremental kd-tree with bucket leaves.
+//!
+//! Written here rather than taken from kiddo because kiddo fixes the dimension at compile time
+//! and a chain's joint count is a runtime value. Below `BUCKET` points it is a linear scan.
+
+/// Points per leaf before it splits.
+const BUCKET: usize = 24;
+
+#[derive(Debug, Clone)]
+enum KdNode {
+    Leaf(Vec<u32>),
+    Split {
+        dim: usize,
+        value: f64,
+        left: usize,
+        right: usize,
+    },
+}
+
+/// Points with an item id each; Euclidean metric.
+#[derive(Debug, Clone)]
+pub struct NearestIndex {
+    dof: usize,
+    points: Vec<f64>,
+    items: Vec<u32>,
+    nodes: Vec<KdNode>,
+}
+
+impl NearestIndex {
+    pub fn new(dof: usize) -> Self {
+        Self {
+            dof,
+            points: Vec::new(),
+            items: Vec::new(),
+            nodes: vec![KdNode::Leaf(Vec::new())],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.items.is_empty()
+    }
+
+    fn point(&self, slot: u32) -> &[f64] {
+        let s = slot as usize * self.dof;
+        &self.points[s..s + self.dof]
+    }
+
+    pub fn insert(&mut self, q: &[f64], item: u32) {
+        let slot = self.items.len() as u32;
+        self.points.extend_from_slice(q);
+        self.items.push(item);
+        let mut at = 0;
+        loop {
+            match &mut self.nodes[at] {
+                KdNode::Split {
+                    dim,
+                    value,
+                    left,
+                    right,
+                } => at = if q[*dim] < *value { *left } else { *right },
+                KdNode::Leaf(slots) => {
+                    slots.push(slot);
+                    if slots.len() > BUCKET {
+                        self.split(at);
+                    }
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Splits a full leaf at the median of its widest dimension.
+    fn split(&mut self, at: usize) {
+        let KdNode::Leaf(slots) = &self.nodes[at] else {
+            return;
+        };
+        let mut slots = slots.clone();
+        let (dim, spread) = (0..self.dof)
+            .map(|d| {
+                let (lo, hi) = slots.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &s| {
+                    let v = self.point(s)[d];
+                    (lo.min(v), hi.max(v))
+                });
+                (d, hi - lo)
+            })
+            .fold((0, -1.0), |best, cur| if cur.1 > best.1 { cur } else { best });
+        if spread <= 0.0 {
+            return; // all points coincide: keep one oversized leaf
+        }
+        slots.sort_by(|a, b| self.point(*a)[dim].total_cmp(&self.point(*b)[dim]));
+        let mid = slots.len() / 2;
+        let value = self.point(slots[mid])[dim];
+        let (left, right): (Vec<u32>, Vec<u32>) =
+            slots.iter().partition(|&&s| self.point(s)[dim] < value);
+        if left.is_empty() {
+            return; // the median equals the minimum: no useful split yet
+        }
+        let left_id = self.nodes.len();
+        self.nodes.push(KdNode::Leaf(left));
+        self.nodes.push(KdNode::Leaf(right));
+        self.nodes[at] = KdNode::Split {
+            dim,
+            value,
+            left: left_id,
+            right: left_id + 1,
+        };
+    }
+
+    fn distance_sq(&self, slot: u32, q: &[f64]) -> f64 {
+        self.point(slot)
+            .iter()
+            .zip(q)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum()
+    }
+
+    /// The item nearest `q` and its squared distance; ties go to the earliest inserted.
+    pub fn nearest(&self, q: &[f64]) -> Option<(u32, f64)> {
+        let mut best: Option<(u32, f64)> = None;
+        self.nearest_in(0, q, &mut best);
+        best.map(|(slot, d)| (self.items[slot as usize], d))
+    }
+
+    fn nearest_in(&self, at: usize, q: &[f64], best: &mut Option<(u32, f64)>) {
+        match &self.nodes[at] {
+            KdNode::Leaf(slots) => {
+                for &s in slots {
+                    let d = self.distance_sq(s, q);
+                    let better = match *best {
+                        None => true,
+                        Some((bs, bd)) => d < bd || (d == bd && s < bs),
+                    };
+                    if better {
+                        *best = Some((s, d));
+                    }
+                }
+            }
+            KdNode::Split {
+                dim,
+                value,
+                left,
+                right,
+            } => {
+                let gap = q[*dim] - value;
+                let (first, second) = if gap < 0.0 { (*left, *right) } else { (*right, *left) };
+                self.nearest_in(first, q, best);
+                if best.is_none_or(|(_, bd)| gap * gap <= bd) {
+                    self.nearest_in(second, q, best);
+                }
+            }
+        }
+    }
+
+    /// Every item within `radius` of `q`, with squared distances, in insertion order.
+    pub fn within(&self, q: &[f64], radius: f64) -> Vec<(u32, f64)> {
+        let mut out = Vec::new();
+        let r2 = radius * radius;
+        let mut stack = vec![0usize];
+        while let Some(at) = stack.pop() {
+            match &self.nodes[at] {
+                KdNode::Leaf(slots) => {
+                    for &s in slots {
+                        let d = self.distance_sq(s, q);
+                        if d <= r2 {
+                            out.push((s, d));
+                        }
+                    }
+                }
+                KdNode::Split {
+                    dim,
+                    value,
+                    left,
+                    right,
+                } => {
+                    let gap = q[*dim] - value;
+                    if gap < 0.0 || gap * gap <= r2 {
+                        stack.push(*left);
+                    }
+                    if gap >= 0.0 || gap * gap <= r2 {
+                        stack.push(*right);
+                    }
+                }
+            }
+        }
+        out.sort_unstable_by_key(|(s, _)| *s);
+        out.into_iter()
+            .map(|(s, d)| (self.items[s as usize], d))
+            .collect()
+    }
+
+    /// Linear-scan nearest, the reference the kd-tree is tested and benchmarked against.
+    pub fn nearest_linear(&self, q: &[f64]) -> Option<(u32, f64)> {
+        (0..self.items.len() as u32)
+            .map(|s| (s, self.distance_sq(s, q)))
+            .fold(None, |best: Option<(u32, f64)>, cur| match best {
+                Some(b) if b.1 <= cur.1 => Some(b),
+                _ => Some(cur),
+            })
+            .map(|(s, d)| (self.items[s as usize], d))
+    }
+}

@@ -1,0 +1,170 @@
+//! What the planners share: the proven-edge checker with its counters, sampling inside the
+//! limits, and the outcome types.
+
+use std::fmt;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::events::EventLog;
+use crate::collision::{CollisionWorld, EdgeReport, EdgeScratch, PairDistance};
+
+/// Counts every configuration check and proven edge of one query.
+pub struct Prover<'w> {
+    pub world: &'w CollisionWorld,
+    scratch: EdgeScratch,
+    pub checks: u64,
+    pub edges: u64,
+}
+
+impl<'w> Prover<'w> {
+    pub fn new(world: &'w CollisionWorld) -> Self {
+        Self {
+            world,
+            scratch: EdgeScratch::default(),
+            checks: 0,
+            edges: 0,
+        }
+    }
+
+    pub fn edge(&mut self, a: &[f64], b: &[f64]) -> EdgeReport {
+        let report = self.world.prove_edge(a, b, &mut self.scratch);
+        self.checks += u64::from(report.checks);
+        self.edges += 1;
+        report
+    }
+}
+
+/// Uniform samples inside the joint limits, from a seeded ChaCha stream.
+pub struct Sampler {
+    rng: ChaCha8Rng,
+    limits: Vec<[f64; 2]>,
+}
+
+impl Sampler {
+    pub fn new(seed: u64, limits: Vec<[f64; 2]>) -> Self {
+        Self {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            limits,
+        }
+    }
+
+    pub fn uniform(&mut self, out: &mut Vec<f64>) {
+        out.clear();
+        for [lo, hi] in &self.limits {
+            out.push(self.rng.random_range(*lo..=*hi));
+        }
+    }
+
+    /// The goal with probability `bias`, else a uniform sample.
+    pub fn biased(&mut self, bias: f64, goal: &[f64], out: &mut Vec<f64>) {
+        if bias > 0.0 && self.rng.random_bool(bias.min(1.0)) {
+            out.clear();
+            out.extend_from_slice(goal);
+        } else {
+            self.uniform(out);
+        }
+    }
+
+    /// A uniform number in [0, 1), for shortcut positions.
+    pub fn unit(&mut self) -> f64 {
+        self.rng.random::<f64>()
+    }
+
+    pub fn index(&mut self, below: usize) -> usize {
+        self.rng.random_range(0..below)
+    }
+}
+
+/// Euclidean joint-space distance.
+pub fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// Counters of one query; times are measured by the caller.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SearchStats {
+    pub iterations: u64,
+    pub nodes: u64,
+    pub collision_checks: u64,
+    pub edges: u64,
+}
+
+/// Why a search returned no path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    StartCollides(PairDistance, f64),
+    GoalCollides(PairDistance, f64),
+    StartOutsideLimits(usize),
+    GoalOutsideLimits(usize),
+    /// The budget ran out; the node nearest the goal (seed's weighting) and its gap.
+    Exhausted {
+        iterations: u64,
+        nodes: u64,
+        nearest: Vec<f64>,
+        gap: f64,
+    },
+}
+
+fn pair_text(pair: &PairDistance, world: Option<&CollisionWorld>, clearance: f64) -> String {
+    let link = world
+        .and_then(|w| w.robot().cylinders.get(pair.cylinder))
+        .map(|c| format!(" (link {})", c.frame))
+        .unwrap_or_default();
+    format!(
+        "cylinder {}{link} with obstacle {}: {:.3} m < clearance {:.3} m",
+        pair.cylinder, pair.obstacle, pair.distance, clearance
+    )
+}
+
+impl Failure {
+    /// One line for the user; `world` names the link of a cylinder.
+    pub fn describe(&self, world: Option<&CollisionWorld>) -> String {
+        match self {
+            Failure::StartCollides(pair, c) => format!("start collides: {}", pair_text(pair, world, *c)),
+            Failure::GoalCollides(pair, c) => format!("goal collides: {}", pair_text(pair, world, *c)),
+            Failure::StartOutsideLimits(j) => format!("start: joint {} is outside its limits", j + 1),
+            Failure::GoalOutsideLimits(j) => format!("goal: joint {} is outside its limits", j + 1),
+            Failure::Exhausted {
+                iterations,
+                nodes,
+                gap,
+                ..
+            } => format!(
+                "no path found after {iterations} iterations ({nodes} nodes); the nearest node is {gap:.4} rad from the goal"
+            ),
+        }
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.describe(None))
+    }
+}
+
+/// The raw result of a planner run: the path through tree nodes, the log and counters.
+#[derive(Debug, Clone)]
+pub struct SearchResult {
+    pub path: Result<Vec<Vec<f64>>, Failure>,
+    pub log: EventLog,
+    pub stats: SearchStats,
+    /// RRT*: (iteration, best path cost) each time the best improved.
+    pub cost_history: Vec<(u64, f64)>,
+}
+
+/// Walks parents from `node` to its root and returns the configurations root-first.
+pub fn branch(log: &EventLog, parents: &[u32], node: u32) -> Vec<Vec<f64>> {
+    let mut out = Vec::new();
+    let mut at = node;
+    while at != super::events::NO_NODE {
+        out.push(log.node(at as usize).to_vec());
+        at = parents[at as usize];
+    }
+    out.reverse();
+    out
+}

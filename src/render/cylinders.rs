@@ -1,0 +1,224 @@
+//! Instanced opaque cylinders (robot links, axes rods).
+
+use std::f32::consts::TAU;
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use super::frame::{AxesInstance, CylinderInstance, palette};
+use super::{GrowBuffer, PipelineContext};
+
+/// Facets around the circumference: enough for smooth silhouettes at typical link sizes.
+const SEGMENTS: u32 = 32;
+
+/// Rod radius of coordinate axes, relative to their length.
+const AXIS_RADIUS: f32 = 0.035;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
+
+pub(super) struct CylinderRenderer {
+    pipeline: wgpu::RenderPipeline,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    instances: GrowBuffer,
+    instance_count: u32,
+    /// Axes converted to rods, kept to reuse its allocation between frames.
+    axes_scratch: Vec<CylinderInstance>,
+}
+
+impl CylinderRenderer {
+    pub(super) fn new(ctx: &PipelineContext) -> Self {
+        let device = ctx.device;
+        let (verts, idx) = unit_cylinder();
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cylinder mesh vertices"),
+            contents: bytemuck::cast_slice(&verts),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cylinder mesh indices"),
+            contents: bytemuck::cast_slice(&idx),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        let shader = ctx.shader(
+            "cylinders.wgsl",
+            include_str!("../../shaders/cylinders.wgsl"),
+        );
+        let constants = ctx.constants();
+        let layout = ctx.layout(None);
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("cylinders"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: size_of::<MeshVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: size_of::<CylinderInstance>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &wgpu::vertex_attr_array![
+                            2 => Float32x3, 3 => Float32, 4 => Float32x3, 5 => Float32x4
+                        ],
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(ctx.depth(true, wgpu::CompareFunction::Less)),
+            multisample: ctx.multisample(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                targets: &ctx.target(None),
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Self {
+            pipeline,
+            vertices,
+            indices,
+            index_count: idx.len() as u32,
+            instances: GrowBuffer::new(device, "cylinder instances", wgpu::BufferUsages::VERTEX),
+            instance_count: 0,
+            axes_scratch: Vec::new(),
+        }
+    }
+
+    pub(super) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        cylinders: &[CylinderInstance],
+        axes: &[AxesInstance],
+    ) {
+        self.axes_scratch.clear();
+        self.axes_scratch.extend(axes.iter().flat_map(axes_rods));
+        self.instances.write(
+            device,
+            queue,
+            &[
+                bytemuck::cast_slice(cylinders),
+                bytemuck::cast_slice(&self.axes_scratch),
+            ],
+        );
+        self.instance_count = (cylinders.len() + self.axes_scratch.len()) as u32;
+    }
+
+    pub(super) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if self.instance_count == 0 {
+            return;
+        }
+        pass.set_pipeline(&self.pipeline);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
+        pass.draw_indexed(0..self.index_count, 0, 0..self.instance_count);
+    }
+}
+
+/// The three coloured rods of a coordinate frame.
+fn axes_rods(axes: &AxesInstance) -> [CylinderInstance; 3] {
+    let origin = axes.pose.transform_point3(Vec3::ZERO);
+    let radius = axes.length * AXIS_RADIUS;
+    let rod = |dir: Vec3, color| {
+        CylinderInstance::new(
+            origin,
+            axes.pose.transform_point3(dir * axes.length),
+            radius,
+            color,
+        )
+    };
+    [
+        rod(Vec3::X, palette::AXIS_X),
+        rod(Vec3::Y, palette::AXIS_Y),
+        rod(Vec3::Z, palette::AXIS_Z),
+    ]
+}
+
+/// Radius 1, from z = 0 to z = 1, with flat caps; counter-clockwise seen from outside.
+/// Sides and caps have separate vertices so the rim edge stays sharp.
+fn unit_cylinder() -> (Vec<MeshVertex>, Vec<u16>) {
+    let mut verts = Vec::new();
+    let mut idx: Vec<u16> = Vec::new();
+    let ring = |i: u32| {
+        let (s, c) = (i as f32 / SEGMENTS as f32 * TAU).sin_cos();
+        [c, s]
+    };
+    // Sides: SEGMENTS + 1 columns so the seam gets its own (identical) vertices.
+    for i in 0..=SEGMENTS {
+        let [c, s] = ring(i);
+        for z in [0.0, 1.0] {
+            verts.push(MeshVertex {
+                position: [c, s, z],
+                normal: [c, s, 0.0],
+            });
+        }
+    }
+    for i in 0..SEGMENTS as u16 {
+        let (a0, b0, a1, b1) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
+        idx.extend_from_slice(&[a0, a1, b1, a0, b1, b0]);
+    }
+    for (z, nz) in [(0.0, -1.0), (1.0, 1.0)] {
+        let centre = verts.len() as u16;
+        verts.push(MeshVertex {
+            position: [0.0, 0.0, z],
+            normal: [0.0, 0.0, nz],
+        });
+        for i in 0..SEGMENTS {
+            let [c, s] = ring(i);
+            verts.push(MeshVertex {
+                position: [c, s, z],
+                normal: [0.0, 0.0, nz],
+            });
+        }
+        for i in 0..SEGMENTS as u16 {
+            let a = centre + 1 + i;
+            let b = centre + 1 + (i + 1) % SEGMENTS as u16;
+            if nz > 0.0 {
+                idx.extend_from_slice(&[centre, a, b]);
+            } else {
+                idx.extend_from_slice(&[centre, b, a]);
+            }
+        }
+    }
+    (verts, idx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_cylinder_faces_outwards() {
+        let (verts, idx) = unit_cylinder();
+        for tri in idx.chunks(3) {
+            let p = [tri[0], tri[1], tri[2]].map(|i| Vec3::from(verts[i as usize].position));
+            let face_normal = (p[1] - p[0]).cross(p[2] - p[0]);
+            let n = Vec3::from(verts[tri[0] as usize].normal);
+            assert!(face_normal.dot(n) > 0.0, "triangle {tri:?} winds inwards");
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! Instanced spheres: opaque ones in the opaque pass, transparent ones sorted back to front
+//! after all opaque geometry.
+
+use std::collections::HashMap;
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use super::frame::SphereInstance;
+use super::{GrowBuffer, PipelineContext};
+
+/// Icosahedron subdivisions: 3 gives 1280 triangles, smooth at full-screen size.
+const SUBDIVISIONS: u32 = 3;
+
+pub(super) struct SphereRenderer {
+    opaque: wgpu::RenderPipeline,
+    transparent: wgpu::RenderPipeline,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+    instances: GrowBuffer,
+    opaque_count: u32,
+    transparent_count: u32,
+    /// Opaque spheres followed by the sorted transparent ones, reused between frames.
+    scratch: Vec<SphereInstance>,
+}
+
+impl SphereRenderer {
+    pub(super) fn new(ctx: &PipelineContext) -> Self {
+        let device = ctx.device;
+        let (verts, idx) = icosphere(SUBDIVISIONS);
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("sphere mesh vertices"),
+            contents: bytemuck::cast_slice(&verts),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("sphere mesh indices"),
+            contents: bytemuck::cast_slice(&idx),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        let shader = ctx.shader("spheres.wgsl", include_str!("../../shaders/spheres.wgsl"));
+        let constants = ctx.constants();
+        let layout = ctx.layout(None);
+        let buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<[f32; 3]>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<SphereInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &wgpu::vertex_attr_array![1 => Float32x3, 2 => Float32, 3 => Float32x4],
+            }),
+        ];
+        let pipeline =
+            |label: &str, fs: &str, depth_write: bool, blend: Option<wgpu::BlendState>| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &shader,
+                        entry_point: Some("vs_main"),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants: &constants,
+                            ..Default::default()
+                        },
+                        buffers: &buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        cull_mode: Some(wgpu::Face::Back),
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(ctx.depth(depth_write, wgpu::CompareFunction::Less)),
+                    multisample: ctx.multisample(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &shader,
+                        entry_point: Some(fs),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants: &constants,
+                            ..Default::default()
+                        },
+                        targets: &ctx.target(blend),
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        Self {
+            opaque: pipeline("opaque spheres", "fs_opaque", true, None),
+            transparent: pipeline(
+                "transparent spheres",
+                "fs_transparent",
+                false,
+                Some(wgpu::BlendState::ALPHA_BLENDING),
+            ),
+            vertices,
+            indices,
+            index_count: idx.len() as u32,
+            instances: GrowBuffer::new(device, "sphere instances", wgpu::BufferUsages::VERTEX),
+            opaque_count: 0,
+            transparent_count: 0,
+            scratch: Vec::new(),
+        }
+    }
+
+    pub(super) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        spheres: &[SphereInstance],
+        eye: Vec3,
+    ) {
+        self.scratch.clear();
+        self.scratch
+            .extend(spheres.iter().filter(|s| !s.is_transparent()));
+        let opaque = self.scratch.len();
+        self.scratch
+            .extend(spheres.iter().filter(|s| s.is_transparent()));
+        sort_back_to_front(&mut self.scratch[opaque..], eye);
+        self.instances
+            .write(device, queue, &[bytemuck::cast_slice(&self.scratch)]);
+        self.opaque_count = opaque as u32;
+        self.transparent_count = (self.scratch.len() - opaque) as u32;
+    }
+
+    fn bind(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline) {
+        pass.set_pipeline(pipeline);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
+    }
+
+    pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if self.opaque_count > 0 {
+            self.bind(pass, &self.opaque);
+            pass.draw_indexed(0..self.index_count, 0, 0..self.opaque_count);
+        }
+    }
+
+    pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
+        if self.transparent_count > 0 {
+            self.bind(pass, &self.transparent);
+            let start = self.opaque_count;
+            pass.draw_indexed(
+                0..self.index_count,
+                0,
+                start..start + self.transparent_count,
+            );
+        }
+    }
+}
+
+/// Farthest centre first, so each ball blends over everything behind it.
+fn sort_back_to_front(spheres: &mut [SphereInstance], eye: Vec3) {
+    spheres.sort_by(|a, b| {
+        let da = a.center.distance_squared(eye);
+        let db = b.center.distance_squared(eye);
+        db.total_cmp(&da)
+    });
+}
+
+/// Unit icosphere, counter-clockwise seen from outside.
+fn icosphere(subdivisions: u32) -> (Vec<[f32; 3]>, Vec<u16>) {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut verts: Vec<Vec3> = [
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ]
+    .into_iter()
+    .map(|p| Vec3::from(p).normalize())
+    .collect();
+    let mut faces: Vec<[u16; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..subdivisions {
+        // Shared edge midpoints keep the mesh watertight.
+        let mut midpoints: HashMap<(u16, u16), u16> = HashMap::new();
+        let mut midpoint = |a: u16, b: u16, verts: &mut Vec<Vec3>| {
+            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                verts.push((verts[a as usize] + verts[b as usize]).normalize());
+                (verts.len() - 1) as u16
+            })
+        };
+        faces = faces
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let ab = midpoint(a, b, &mut verts);
+                let bc = midpoint(b, c, &mut verts);
+                let ca = midpoint(c, a, &mut verts);
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    let verts = verts.into_iter().map(|v| v.to_array()).collect();
+    (verts, faces.into_iter().flatten().collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn icosphere_is_unit_and_faces_outwards() {
+        let (verts, idx) = icosphere(SUBDIVISIONS);
+        assert_eq!(idx.len(), 20 * 4usize.pow(SUBDIVISIONS) * 3);
+        for v in &verts {
+            assert!((Vec3::from(*v).length() - 1.0).abs() < 1e-5);
+        }
+        for tri in idx.chunks(3) {
+            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| Vec3::from(verts[i as usize]));
+            assert!(
+                (b - a).cross(c - a).dot(a + b + c) > 0.0,
+                "{tri:?} winds inwards"
+            );
+        }
+    }
+
+    #[test]
+    fn transparent_spheres_sort_far_to_near() {
+        let eye = Vec3::new(0.0, -5.0, 0.0);
+        let mut balls: Vec<SphereInstance> = [0.0, 3.0, -2.0, 1.0]
+            .map(|y| SphereInstance::new(Vec3::new(0.0, y, 0.0), 0.2, [1.0, 1.0, 1.0, 0.5]))
+            .to_vec();
+        sort_back_to_front(&mut balls, eye);
+        let ys: Vec<f32> = balls.iter().map(|s| s.center.y).collect();
+        assert_eq!(ys, [3.0, 1.0, 0.0, -2.0]);
+    }
+}

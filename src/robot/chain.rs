@@ -1,0 +1,151 @@
+//! Serial chains of revolute joints in modified (Craig) or standard DH form.
+
+use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// A rigid transform with a rotation matrix: cheaper to compose and apply than a quaternion.
+pub type Pose = IsometryMatrix3<f64>;
+
+/// Which DH convention the link table follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Convention {
+    /// Craig: `T(i-1,i) = RotX(alpha[i-1]) TransX(a[i-1]) RotZ(theta[i]) TransZ(d[i])`.
+    #[default]
+    Modified,
+    /// Denavit–Hartenberg: `T(i-1,i) = RotZ(theta[i]) TransZ(d[i]) TransX(a[i]) RotX(alpha[i])`.
+    Standard,
+}
+
+/// One revolute joint and the link it moves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Link {
+    pub alpha: f64,
+    pub a: f64,
+    pub d: f64,
+    pub offset: f64,
+    pub limits: [f64; 2],
+}
+
+/// An axis of a link frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+impl Axis {
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
+}
+
+/// A solid cylinder bounding part of a link, on one axis of a link frame.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LinkCylinder {
+    /// 1-based link frame, as in the seed's table.
+    pub frame: usize,
+    pub axis: Axis,
+    pub from: f64,
+    pub to: f64,
+    pub radius: f64,
+}
+
+/// A serial robot: base transform, DH table and its collision cylinders.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    pub name: String,
+    pub convention: Convention,
+    pub base: Pose,
+    pub links: Vec<Link>,
+    pub cylinders: Vec<LinkCylinder>,
+}
+
+/// Base pose from a translation and roll/pitch/yaw (rotation Z(yaw) Y(pitch) X(roll)).
+pub fn pose_from_rpy(translation: [f64; 3], rpy: [f64; 3]) -> Pose {
+    Pose::from_parts(
+        Translation3::new(translation[0], translation[1], translation[2]),
+        Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+    )
+}
+
+/// The one link transform `T(i-1,i)` at joint angle `theta` (offset already added).
+pub fn link_transform(convention: Convention, link: &Link, theta: f64) -> Pose {
+    let (sa, ca) = link.alpha.sin_cos();
+    let (st, ct) = theta.sin_cos();
+    let (rotation, translation) = match convention {
+        Convention::Modified => (
+            Matrix3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca),
+            Vector3::new(link.a, -sa * link.d, ca * link.d),
+        ),
+        Convention::Standard => (
+            Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca),
+            Vector3::new(link.a * ct, link.a * st, link.d),
+        ),
+    };
+    Pose::from_parts(
+        Translation3::from(translation),
+        Rotation3::from_matrix_unchecked(rotation),
+    )
+}
+
+impl Robot {
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.links.len()
+    }
+
+    /// Joint limits as `[lo, hi]` per joint.
+    pub fn limits(&self) -> Vec<[f64; 2]> {
+        self.links.iter().map(|l| l.limits).collect()
+    }
+
+    /// World poses T_w_1 .. T_w_n of the link frames, written into `frames` (length n).
+    pub fn fk_into(&self, q: &[f64], frames: &mut [Pose]) {
+        debug_assert_eq!(q.len(), self.links.len());
+        let mut current = self.base;
+        for ((link, &qi), out) in self.links.iter().zip(q).zip(frames.iter_mut()) {
+            current *= link_transform(self.convention, link, qi + link.offset);
+            *out = current;
+        }
+    }
+
+    /// World poses T_w_1 .. T_w_n of the link frames.
+    pub fn fk(&self, q: &[f64]) -> Vec<Pose> {
+        let mut frames = vec![Pose::identity(); self.links.len()];
+        self.fk_into(q, &mut frames);
+        frames
+    }
+
+    /// World pose of the last frame (the tool point is its origin).
+    pub fn tool_pose(&self, q: &[f64]) -> Pose {
+        self.fk(q).last().copied().unwrap_or(self.base)
+    }
+
+    /// World pose of joint `i`'s rotation axis (0-based): the axis is this frame's z.
+    ///
+    /// In modified DH joint i turns frame i; in standard DH it turns about frame i-1's z.
+    pub fn joint_axis_frame(&self, frames: &[Pose], joint: usize) -> Pose {
+        match self.convention {
+            Convention::Modified => frames[joint],
+            Convention::Standard if joint == 0 => self.base,
+            Convention::Standard => frames[joint - 1],
+        }
+    }
+
+    /// True when every joint of `q` lies within its limits.
+    pub fn within_limits(&self, q: &[f64]) -> bool {
+        q.len() == self.links.len()
+            && self
+                .links
+                .iter()
+                .zip(q)
+                .all(|(l, &v)| v >= l.limits[0] && v <= l.limits[1])
+    }
+}

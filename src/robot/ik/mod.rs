@@ -1,0 +1,121 @@
+//! Inverse kinematics: the Puma closed form where the DH table allows it, else a numeric
+//! damped-least-squares solver with restarts. Both return every solution found within the
+//! joint limits, nearest to a reference configuration first.
+
+mod closed_form;
+mod numeric;
+
+use std::f64::consts::TAU;
+
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
+
+pub use closed_form::puma_closed_form_applies;
+pub use numeric::{NumericIkOptions, solve_numeric};
+
+use super::chain::{Pose, Robot};
+
+/// Position (m) and orientation (rad) residual a solution must reach to be returned.
+pub const IK_TOLERANCE: f64 = 1e-9;
+
+/// The seed's "touch ball" orientation: the tool's z axis points along world +x.
+pub fn touch_rotation() -> Rotation3<f64> {
+    Rotation3::from_matrix_unchecked(Matrix3::new(
+        0.0, 0.0, 1.0, //
+        0.0, -1.0, 0.0, //
+        1.0, 0.0, 0.0,
+    ))
+}
+
+/// The seed's goal pose for touching a ball centred at `center`.
+pub fn touch_pose(center: [f64; 3]) -> Pose {
+    Pose::from_parts(
+        Translation3::new(center[0], center[1], center[2]),
+        touch_rotation(),
+    )
+}
+
+/// Position and orientation error of the tool at `q` against `target`, world frame.
+pub fn pose_error(robot: &Robot, q: &[f64], target: &Pose) -> (Vector3<f64>, Vector3<f64>) {
+    let tool = robot.tool_pose(q);
+    pose_error_of(&tool, target)
+}
+
+/// Twist-like error from `current` to `target`: translation and rotation vector (world frame).
+pub fn pose_error_of(current: &Pose, target: &Pose) -> (Vector3<f64>, Vector3<f64>) {
+    let position = target.translation.vector - current.translation.vector;
+    let rotation = (target.rotation * current.rotation.inverse()).scaled_axis();
+    (position, rotation)
+}
+
+/// All IK solutions within limits that reproduce `target`, nearest to `near` first.
+pub fn solve_ik(robot: &Robot, target: &Pose, near: &[f64]) -> Vec<Vec<f64>> {
+    if puma_closed_form_applies(robot) {
+        closed_form::solve(robot, target, near)
+    } else {
+        solve_numeric(robot, target, near, &NumericIkOptions::default())
+    }
+}
+
+/// Every 2π-shift of `q` (joint by joint) that lies within the limits.
+fn limit_shifts(robot: &Robot, q: &[f64]) -> Vec<Vec<f64>> {
+    let mut out = vec![Vec::with_capacity(q.len())];
+    for (link, &value) in robot.links.iter().zip(q) {
+        let [lo, hi] = link.limits;
+        let first = ((lo - value) / TAU).ceil() as i64;
+        let last = ((hi - value) / TAU).floor() as i64;
+        // A huge limit span would multiply branches without bound; take the nearest few.
+        let shifts: Vec<f64> = (first..=last)
+            .take(4)
+            .map(|k| value + k as f64 * TAU)
+            .filter(|v| *v >= lo && *v <= hi)
+            .collect();
+        if shifts.is_empty() {
+            return Vec::new();
+        }
+        out = out
+            .into_iter()
+            .flat_map(|prefix| {
+                shifts.iter().map(move |&v| {
+                    let mut next = prefix.clone();
+                    next.push(v);
+                    next
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// Removes near-duplicates and sorts by Euclidean joint distance to `near`.
+fn dedupe_and_sort(mut solutions: Vec<Vec<f64>>, near: &[f64]) -> Vec<Vec<f64>> {
+    let distance = |q: &[f64]| -> f64 {
+        q.iter()
+            .zip(near)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+    };
+    solutions.sort_by(|a, b| distance(a).total_cmp(&distance(b)));
+    let mut unique: Vec<Vec<f64>> = Vec::with_capacity(solutions.len());
+    for candidate in solutions {
+        let duplicate = unique.iter().any(|u| {
+            u.iter()
+                .zip(&candidate)
+                .all(|(a, b)| (a - b).abs() < 1e-7)
+        });
+        if !duplicate {
+            unique.push(candidate);
+        }
+    }
+    unique
+}
+
+/// Residual norms (position m, orientation rad) of `q` against `target`.
+fn residual(robot: &Robot, q: &[f64], target: &Pose) -> (f64, f64) {
+    let (p, r) = pose_error(robot, q, target);
+    (p.norm(), r.norm())
+}
+
+fn reaches(robot: &Robot, q: &[f64], target: &Pose) -> bool {
+    let (p, r) = residual(robot, q, target);
+    p <= IK_TOLERANCE && r <= IK_TOLERANCE
+}

@@ -1,0 +1,9 @@
+//! Kinematics of serial revolute chains: DH/MDH forward kinematics, the geometric Jacobian
+//! and inverse kinematics.
+
+mod chain;
+pub mod ik;
+mod jacobian;
+
+pub use chain::{Axis, Convention, Link, LinkCylinder, Pose, Robot, link_transform, pose_from_rpy};
+pub use ik::{solve_ik, touch_pose};

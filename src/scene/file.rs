@@ -1,0 +1,133 @@
+//! The TOML shapes of CONTRACT.md, as written by users; `validate` turns them into models.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::robot::{Axis, Convention};
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    pub name: Option<String>,
+    pub clearance: Option<Spanned<f64>>,
+    pub robot: Option<Spanned<RobotSection>>,
+    #[serde(default)]
+    pub obstacles: Vec<Spanned<ObstacleFile>>,
+    pub start: Option<Spanned<StartFile>>,
+    pub goal: Option<Spanned<GoalFile>>,
+    pub planner: Option<PlannerFile>,
+    pub trajectory: Option<TrajectoryFile>,
+}
+
+/// `[robot]`: a file reference or the robot's keys inline, plus an optional limits override.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSection {
+    pub file: Option<Spanned<String>>,
+    pub limits: Option<Spanned<Vec<Spanned<[f64; 2]>>>>,
+    pub name: Option<String>,
+    pub convention: Option<Convention>,
+    pub base: Option<Spanned<BaseFile>>,
+    pub links: Option<Vec<Spanned<LinkFile>>>,
+    pub cylinders: Option<Vec<Spanned<CylinderFile>>>,
+}
+
+impl RobotSection {
+    /// True when the section gives any of the robot's own keys inline.
+    pub fn has_inline_robot(&self) -> bool {
+        self.name.is_some()
+            || self.convention.is_some()
+            || self.base.is_some()
+            || self.links.is_some()
+            || self.cylinders.is_some()
+    }
+}
+
+/// A robot file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotFile {
+    pub name: Option<String>,
+    pub convention: Option<Convention>,
+    pub base: Option<Spanned<BaseFile>>,
+    pub links: Vec<Spanned<LinkFile>>,
+    #[serde(default)]
+    pub cylinders: Vec<Spanned<CylinderFile>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseFile {
+    #[serde(default)]
+    pub translation: [f64; 3],
+    #[serde(default)]
+    pub rpy: [f64; 3],
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkFile {
+    pub alpha: Spanned<f64>,
+    pub a: Spanned<f64>,
+    pub d: Spanned<f64>,
+    pub offset: Option<Spanned<f64>>,
+    pub limits: Option<Spanned<[f64; 2]>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderFile {
+    pub frame: Spanned<i64>,
+    pub axis: Axis,
+    pub from: Spanned<f64>,
+    pub to: Spanned<f64>,
+    pub radius: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleFile {
+    pub center: Spanned<[f64; 3]>,
+    pub radius: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartFile {
+    pub q: Spanned<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalFile {
+    pub q: Option<Spanned<Vec<f64>>>,
+    pub target: Option<Spanned<i64>>,
+    pub pose: Option<Spanned<PoseFile>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseFile {
+    pub position: [f64; 3],
+    pub rotation: [[f64; 3]; 3],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerFile {
+    pub algorithm: Option<Spanned<String>>,
+    pub step_deg: Option<Spanned<f64>>,
+    pub kp: Option<Spanned<f64>>,
+    pub max_iterations: Option<Spanned<i64>>,
+    pub seed: Option<Spanned<i64>>,
+    pub goal_bias: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectoryFile {
+    pub method: Option<Spanned<String>>,
+    pub dt: Option<Spanned<f64>>,
+    pub v_max: Option<Spanned<f64>>,
+    pub a_max: Option<Spanned<f64>>,
+}

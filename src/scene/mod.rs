@@ -1,0 +1,207 @@
+//! Scene and robot files (CONTRACT.md), their validation, and the built-in assets.
+
+mod assets;
+mod file;
+mod query;
+mod validate;
+
+use std::fmt;
+use std::path::{Component, Path, PathBuf};
+use std::str::FromStr;
+
+pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
+pub use query::{PlanFailure, Planned};
+pub use validate::{MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES};
+
+use crate::collision::{Ball, CollisionWorld, balls};
+use crate::plan::PlannerConfig;
+use crate::robot::{Pose, Robot};
+use validate::Source;
+
+/// The seed's clearance, metres.
+pub const DEFAULT_CLEARANCE: f64 = 0.01;
+/// Smallest control period accepted, seconds.
+pub const MIN_DT: f64 = 1e-6;
+
+/// One line naming the file, line, key and reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub struct SceneError {
+    pub file: String,
+    pub line: Option<usize>,
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if !self.key.is_empty() {
+            write!(f, ": {}", self.key)?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+/// What the planner should reach.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Goal {
+    Joints(Vec<f64>),
+    /// Touch this obstacle (0-based) in the seed's pose; it is left out of collision checks.
+    Target(usize),
+    Pose(Pose),
+}
+
+/// How a path is smoothed into a trajectory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TrajectoryMethod {
+    #[default]
+    MinJerk,
+    MinSnap,
+    BSpline,
+}
+
+impl TrajectoryMethod {
+    pub const ALL: [TrajectoryMethod; 3] = [Self::MinJerk, Self::MinSnap, Self::BSpline];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::MinJerk => "min-jerk",
+            Self::MinSnap => "min-snap",
+            Self::BSpline => "b-spline",
+        }
+    }
+}
+
+impl FromStr for TrajectoryMethod {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown method `{s}`, expected min-jerk, min-snap or b-spline"))
+    }
+}
+
+/// The `[trajectory]` section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectorySettings {
+    pub method: TrajectoryMethod,
+    pub dt: f64,
+    /// Joint speed limit, rad/s, for time allocation.
+    pub v_max: f64,
+    /// Joint acceleration limit, rad/s².
+    pub a_max: f64,
+}
+
+impl Default for TrajectorySettings {
+    fn default() -> Self {
+        Self {
+            method: TrajectoryMethod::MinJerk,
+            dt: 0.01,
+            v_max: 1.0,
+            a_max: 2.0,
+        }
+    }
+}
+
+/// A validated scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub clearance: f64,
+    pub robot: Robot,
+    pub obstacles: Vec<Ball>,
+    pub start: Vec<f64>,
+    pub goal: Option<Goal>,
+    pub planner: PlannerConfig,
+    pub trajectory: TrajectorySettings,
+}
+
+impl Scene {
+    /// Parses and validates scene text; `name` places errors, `base_dir` resolves robot files.
+    pub fn parse(text: &str, name: &str, base_dir: Option<&Path>) -> Result<Scene, SceneError> {
+        let src = Source { name, text };
+        let parsed: file::SceneFile = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
+        let resolve = |relative: &str| resolve_robot_file(base_dir, relative);
+        validate::scene_from_file(&src, parsed, &builtin_robot(), &resolve)
+    }
+
+    /// Loads a scene file from disk; a path that does not exist but names a built-in scene
+    /// (e.g. `seed`) loads that.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let display = path.display().to_string();
+        match std::fs::read_to_string(path) {
+            Ok(text) => Scene::parse(&text, &display, path.parent()),
+            Err(err) => {
+                let stem = path.to_string_lossy();
+                match builtin_scene(stem.trim_end_matches(".toml")) {
+                    Some(scene) if !path.exists() => Ok(scene),
+                    _ => Err(SceneError {
+                        file: display,
+                        line: None,
+                        key: String::new(),
+                        message: format!("cannot read: {err}"),
+                    }),
+                }
+            }
+        }
+    }
+
+    /// The collision world of the scene (the touched target, if any, left out).
+    pub fn collision_world(&self) -> CollisionWorld {
+        CollisionWorld::new(
+            self.robot.clone(),
+            balls(&self.obstacles),
+            &self.ignored_obstacles(),
+            self.clearance,
+        )
+    }
+
+    /// Obstacles left out of collision checks: the touched target.
+    pub fn ignored_obstacles(&self) -> Vec<usize> {
+        match self.goal {
+            Some(Goal::Target(k)) => vec![k],
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// Reads a robot file named relative to the scene's folder; built-in scenes resolve against
+/// the embedded `assets/` tree.
+fn resolve_robot_file(base_dir: Option<&Path>, relative: &str) -> Result<(String, String), String> {
+    if let Some(dir) = base_dir {
+        let path = dir.join(relative);
+        return std::fs::read_to_string(&path)
+            .map(|text| (path.display().to_string(), text))
+            .map_err(|e| format!("cannot read robot file {}: {e}", path.display()));
+    }
+    let normalised = normalise(&Path::new("scenes").join(relative));
+    assets::builtin_file(&normalised)
+        .map(|text| (format!("assets/{}", normalised.display()), text.to_string()))
+        .ok_or_else(|| format!("no built-in robot file `{relative}`"))
+}
+
+fn normalise(path: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for component in path.components() {
+        match component {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// Validates a robot file on its own.
+pub fn parse_robot(text: &str, name: &str) -> Result<Robot, SceneError> {
+    let src = Source { name, text };
+    let parsed: file::RobotFile = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
+    validate::robot_from_file(&src, parsed)
+}

@@ -1,0 +1,101 @@
+//! A scene as a planning query: goal resolution, search, shortening.
+
+use std::time::Instant;
+
+use super::{Goal, Scene};
+use crate::plan::{
+    Failure, GoalError, GoalSpec, Prover, SHORTCUT_ROUNDS, Sampler, SearchResult, resolve_goal,
+    search, shorten,
+};
+use crate::robot::touch_pose;
+
+/// Why a scene could not be planned.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanFailure {
+    NoGoal,
+    Goal(String),
+    Search(Failure),
+}
+
+/// A finished search and, when it succeeded, the shortened waypoints.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    pub goal: Vec<f64>,
+    pub search: SearchResult,
+    /// Start to goal exactly; every edge proven free.
+    pub path: Vec<Vec<f64>>,
+    /// The shortened path the trajectory passes through.
+    pub waypoints: Vec<Vec<f64>>,
+    pub plan_ms: f64,
+}
+
+impl Scene {
+    /// The goal configuration the planner should reach.
+    pub fn goal_configuration(&self) -> Result<Vec<f64>, PlanFailure> {
+        let world = self.collision_world();
+        let spec = match &self.goal {
+            None => return Err(PlanFailure::NoGoal),
+            Some(Goal::Joints(q)) => GoalSpec::Joints(q.clone()),
+            Some(Goal::Target(k)) => GoalSpec::Pose(touch_pose(self.obstacles[*k].center)),
+            Some(Goal::Pose(p)) => GoalSpec::Pose(*p),
+        };
+        resolve_goal(&world, &self.start, &spec).map_err(|e| {
+            let what = match &self.goal {
+                Some(Goal::Target(k)) => {
+                    let c = self.obstacles[*k].center;
+                    format!("target obstacle {k} at ({:.3}, {:.3}, {:.3})", c[0], c[1], c[2])
+                }
+                _ => "goal pose".to_string(),
+            };
+            PlanFailure::Goal(match e {
+                GoalError::Unreachable => {
+                    format!("{what} is unreachable: no IK solution within the joint limits")
+                }
+                GoalError::AllSolutionsCollide { solutions, failure } => format!(
+                    "{what}: all {solutions} IK solutions collide; nearest the start: {}",
+                    failure.describe(Some(&world))
+                ),
+            })
+        })
+    }
+
+    /// Resolves the goal, searches with the scene's planner and shortens the path.
+    pub fn plan(&self) -> Result<Planned, (PlanFailure, Option<SearchResult>)> {
+        let began = Instant::now();
+        let goal = self.goal_configuration().map_err(|f| (f, None))?;
+        let world = self.collision_world();
+        let result = search(&world, &self.start, &goal, &self.planner);
+        let path = match &result.path {
+            Ok(p) => p.clone(),
+            Err(f) => return Err((PlanFailure::Search(f.clone()), Some(result))),
+        };
+        let mut prover = Prover::new(&world);
+        let mut sampler = Sampler::new(self.planner.seed ^ 0x5eed, self.robot.limits());
+        let waypoints = shorten(&mut prover, &path, &mut sampler, SHORTCUT_ROUNDS);
+        Ok(Planned {
+            goal,
+            search: result,
+            path,
+            waypoints,
+            plan_ms: began.elapsed().as_secs_f64() * 1e3,
+        })
+    }
+}
+
+impl PlanFailure {
+    pub fn describe(&self, scene: &Scene) -> String {
+        match self {
+            PlanFailure::NoGoal => format!("scene `{}` has no [goal]", scene.name),
+            PlanFailure::Goal(text) => text.clone(),
+            PlanFailure::Search(f) => f.describe(Some(&scene.collision_world())),
+        }
+    }
+
+    /// Exit status: a missing goal is bad input, the rest are jobs that cannot be done.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            PlanFailure::NoGoal => 2,
+            _ => 1,
+        }
+    }
+}

@@ -1,0 +1,317 @@
+//! The piecewise polynomial trajectory type shared by every method, and its sampling.
+
+use serde::Serialize;
+
+use super::{TrajError, bernstein};
+
+/// The most samples [`PiecewisePoly::sample`] and [`sample_times`] produce (about 300 MB of
+/// samples for 6 joints); a smaller `dt` is an error rather than an out-of-memory abort.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Sub-intervals per piece used by [`PiecewisePoly::derivative_bound`].
+const BOUND_PIECES: usize = 16;
+
+/// The state of all joints at one time.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub qd: Vec<f64>,
+    /// Joint accelerations.
+    pub qdd: Vec<f64>,
+    /// Joint jerks.
+    pub jerk: Vec<f64>,
+}
+
+/// A trajectory of `dof` joints made of polynomial pieces of one degree.
+///
+/// Piece i covers `[t_i, t_i + h_i]`; its coefficients are those of `s -> q(t_i + s h_i)`
+/// on `s` in `[0, 1]`, so the d-th time derivative is the d-th s-derivative over `h_i^d`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PiecewisePoly {
+    dof: usize,
+    degree: usize,
+    durations: Vec<f64>,
+    breaks: Vec<f64>,
+    /// `coeffs[(piece * dof + joint) * (degree + 1) + k]` multiplies `s^k`.
+    coeffs: Vec<f64>,
+}
+
+impl PiecewisePoly {
+    /// Wraps normalised coefficients; rejects non-finite ones (a solve that overflowed).
+    pub(super) fn from_normalised(
+        durations: Vec<f64>,
+        dof: usize,
+        degree: usize,
+        coeffs: Vec<f64>,
+        what: &'static str,
+    ) -> Result<Self, TrajError> {
+        debug_assert_eq!(coeffs.len(), durations.len() * dof * (degree + 1));
+        if coeffs.iter().any(|c| !c.is_finite()) {
+            return Err(TrajError::Numerical(what));
+        }
+        Ok(Self {
+            dof,
+            degree,
+            breaks: breaks_of(&durations),
+            durations,
+            coeffs,
+        })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// Polynomial degree of every piece.
+    pub fn degree(&self) -> usize {
+        self.degree
+    }
+
+    /// Duration of each piece.
+    pub fn durations(&self) -> &[f64] {
+        &self.durations
+    }
+
+    /// Start time of each piece, then the end time (`pieces + 1` values from 0).
+    pub fn breaks(&self) -> &[f64] {
+        &self.breaks
+    }
+
+    /// Total duration T.
+    pub fn duration(&self) -> f64 {
+        self.breaks[self.breaks.len() - 1]
+    }
+
+    /// The same path traversed `k` times slower (durations × k); k must be finite and > 0.
+    pub(super) fn stretched(&self, k: f64) -> Self {
+        let durations: Vec<f64> = self.durations.iter().map(|h| h * k).collect();
+        Self {
+            breaks: breaks_of(&durations),
+            durations,
+            coeffs: self.coeffs.clone(),
+            ..*self
+        }
+    }
+
+    fn piece_coeffs(&self, piece: usize, joint: usize) -> &[f64] {
+        let n = self.degree + 1;
+        let start = (piece * self.dof + joint) * n;
+        &self.coeffs[start..start + n]
+    }
+
+    /// The piece holding t (clamped to [0, T]) and its normalised time s.
+    fn locate(&self, t: f64) -> (usize, f64) {
+        let pieces = self.durations.len();
+        let t = t.clamp(0.0, self.duration());
+        let piece = self.breaks[1..pieces].partition_point(|&b| b <= t);
+        let s = ((t - self.breaks[piece]) / self.durations[piece]).clamp(0.0, 1.0);
+        (piece, s)
+    }
+
+    /// d^order q / dt^order of one piece at normalised time s.
+    fn piece_value(&self, piece: usize, joint: usize, s: f64, order: usize) -> f64 {
+        let c = self.piece_coeffs(piece, joint);
+        if order > self.degree {
+            return 0.0;
+        }
+        // Horner on the order-th derivative: sum_k c_k k!/(k-order)! s^(k-order).
+        let mut acc = 0.0;
+        for k in (order..=self.degree).rev() {
+            let falling: f64 = ((k - order + 1)..=k).map(|f| f as f64).product();
+            acc = acc * s + c[k] * falling;
+        }
+        acc / self.durations[piece].powi(order as i32)
+    }
+
+    /// The `order`-th time derivative of every joint at t (clamped to [0, T]); at a break the
+    /// piece to the right is used (the left one at T).
+    pub fn derivative(&self, t: f64, order: usize) -> Vec<f64> {
+        let (piece, s) = self.locate(t);
+        (0..self.dof)
+            .map(|j| self.piece_value(piece, j, s, order))
+            .collect()
+    }
+
+    /// The `order`-th time derivative of piece `piece` at local time `tau` in `[0, h]`: gives
+    /// one-sided limits at the breaks. Panics if `piece >= durations().len()`.
+    pub fn piece_derivative(&self, piece: usize, tau: f64, order: usize) -> Vec<f64> {
+        let s = (tau / self.durations[piece]).clamp(0.0, 1.0);
+        (0..self.dof)
+            .map(|j| self.piece_value(piece, j, s, order))
+            .collect()
+    }
+
+    /// Position, velocity, acceleration and jerk at t (clamped to [0, T]).
+    pub fn eval(&self, t: f64) -> Sample {
+        let (piece, s) = self.locate(t);
+        let d = |order| -> Vec<f64> {
+            (0..self.dof)
+                .map(|j| self.piece_value(piece, j, s, order))
+                .collect()
+        };
+        Sample {
+            t: t.clamp(0.0, self.duration()),
+            q: d(0),
+            qd: d(1),
+            qdd: d(2),
+            jerk: d(3),
+        }
+    }
+
+    /// Samples every `dt` from 0 to T, the last one at T exactly (see [`sample_times`]).
+    pub fn sample(&self, dt: f64) -> Result<Vec<Sample>, TrajError> {
+        Ok(sample_times(self.duration(), dt)?
+            .into_iter()
+            .map(|t| self.eval(t))
+            .collect())
+    }
+
+    /// A guaranteed upper bound, per joint, of `max |d^order q / dt^order|` over [0, T].
+    ///
+    /// It comes from the Bernstein control points of each piece split into 16 sub-intervals
+    /// (convex-hull property), so it is never below the true maximum and only slightly above.
+    pub fn derivative_bound(&self, order: usize) -> Vec<f64> {
+        let mut bound = vec![0.0_f64; self.dof];
+        for (piece, h) in self.durations.iter().enumerate() {
+            for (j, b) in bound.iter_mut().enumerate() {
+                let d = bernstein::derivative(self.piece_coeffs(piece, j), order);
+                *b = b.max(bernstein::abs_bound(&d, BOUND_PIECES) / h.powi(order as i32));
+            }
+        }
+        bound
+    }
+}
+
+/// Cumulative sums of `durations`, from 0.
+fn breaks_of(durations: &[f64]) -> Vec<f64> {
+    let mut breaks = Vec::with_capacity(durations.len() + 1);
+    breaks.push(0.0);
+    let mut t = 0.0;
+    for h in durations {
+        t += h;
+        breaks.push(t);
+    }
+    breaks
+}
+
+/// The times `0, dt, 2 dt, ..` up to `duration`, ending at `duration` exactly.
+///
+/// When `duration` is a multiple of `dt` up to float drift (relative 1e-9) there are
+/// `round(duration / dt) + 1` samples; otherwise the last regular one is followed by
+/// `duration`. Times are `i * dt`, not a running sum, so they do not drift.
+pub fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>, TrajError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(TrajError::Invalid {
+            what: "dt".to_string(),
+            value: dt,
+            requirement: "finite and > 0",
+        });
+    }
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(TrajError::Invalid {
+            what: "duration".to_string(),
+            value: duration,
+            requirement: "finite and >= 0",
+        });
+    }
+    let ratio = duration / dt;
+    if ratio + 2.0 > MAX_SAMPLES as f64 {
+        return Err(TrajError::TooManySamples {
+            dt,
+            duration,
+            max: MAX_SAMPLES,
+        });
+    }
+    let nearest = ratio.round();
+    let steps = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
+        nearest as usize
+    } else {
+        ratio.floor() as usize + 1
+    };
+    let mut times: Vec<f64> = (0..steps).map(|i| i as f64 * dt).collect();
+    times.push(duration);
+    Ok(times)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// q(t) = t^2 on [0, 0.3] then 0.09 + 0.6 (t - 0.3) for 0.2 s (two joints, second = -q).
+    fn two_pieces() -> PiecewisePoly {
+        let coeffs = vec![
+            0.0, 0.0, 0.09, // piece 0, joint 0: (0.3 s)^2
+            0.0, 0.0, -0.09, // joint 1
+            0.09, 0.12, 0.0, // piece 1, joint 0: 0.09 + 0.6 * 0.2 s
+            -0.09, -0.12, 0.0,
+        ];
+        PiecewisePoly::from_normalised(vec![0.3, 0.2], 2, 2, coeffs, "test").expect("finite")
+    }
+
+    #[test]
+    fn eval_clamps_and_scales_derivatives() {
+        let p = two_pieces();
+        assert!((p.duration() - 0.5).abs() < 1e-15);
+        let s = p.eval(0.15);
+        assert!((s.q[0] - 0.0225).abs() < 1e-15 && (s.q[1] + 0.0225).abs() < 1e-15);
+        assert!((s.qd[0] - 0.3).abs() < 1e-14 && (s.qdd[0] - 2.0).abs() < 1e-12);
+        assert_eq!(s.jerk, vec![0.0, 0.0]);
+        let s = p.eval(0.4);
+        assert!((s.q[0] - 0.15).abs() < 1e-14 && (s.qd[0] - 0.6).abs() < 1e-14);
+        assert_eq!(p.eval(-1.0).q, vec![0.0, 0.0]);
+        let end = p.eval(9.0);
+        assert_eq!(end.t, 0.5);
+        assert!((end.q[0] - 0.21).abs() < 1e-14);
+        // One-sided limits at the break: acceleration jumps from 2 to 0.
+        assert!((p.piece_derivative(0, 0.3, 2)[0] - 2.0).abs() < 1e-12);
+        assert_eq!(p.piece_derivative(1, 0.0, 2)[0], 0.0);
+        assert_eq!(p.derivative(0.3, 2)[0], 0.0);
+        let vb = p.derivative_bound(1);
+        assert!(vb[0] >= 0.6 && vb[0] < 0.6 + 1e-12 && vb[1] >= 0.6);
+    }
+
+    #[test]
+    fn sampling_includes_the_end_exactly() {
+        let p = two_pieces();
+        let s = p.sample(0.1).expect("dt ok");
+        assert_eq!(s.len(), 6);
+        assert_eq!(s.last().map(|x| x.t), Some(0.5));
+        let s = p.sample(0.3).expect("dt ok");
+        let t: Vec<f64> = s.iter().map(|x| x.t).collect();
+        assert_eq!(t, vec![0.0, 0.3, 0.5]);
+        // 0.1 + 0.1 + 0.1 = 0.30000000000000004: still 31 samples at dt = 0.01.
+        let drift = 0.1 + 0.1 + 0.1;
+        assert_eq!(sample_times(drift, 0.01).expect("ok").len(), 31);
+        assert_eq!(sample_times(0.0, 0.01).expect("ok"), vec![0.0]);
+        assert!(matches!(p.sample(0.0), Err(TrajError::Invalid { .. })));
+        assert!(matches!(p.sample(f64::NAN), Err(TrajError::Invalid { .. })));
+        assert!(matches!(
+            p.sample(1e-12),
+            Err(TrajError::TooManySamples { .. })
+        ));
+        assert!(sample_times(f64::INFINITY, 1.0).is_err());
+    }
+
+    proptest! {
+        #[test]
+        fn sample_times_are_increasing_and_end_at_duration(
+            duration in 0.0..50.0f64, dt in 1e-3..1.0f64
+        ) {
+            let t = sample_times(duration, dt).expect("within limits");
+            prop_assert_eq!(t[0], 0.0);
+            prop_assert_eq!(*t.last().expect("non-empty"), duration);
+            prop_assert!(t.windows(2).all(|w| w[1] > w[0] || duration == 0.0));
+            prop_assert!(t.windows(2).all(|w| w[1] - w[0] <= dt * (1.0 + 1e-6)));
+            let expected = (duration / dt).round();
+            if ((duration / dt) - expected).abs() < 1e-10 * expected.max(1.0) {
+                prop_assert_eq!(t.len(), expected as usize + 1);
+            }
+        }
+    }
+}
