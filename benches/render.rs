@@ -57,6 +57,15 @@ fn benches(c: &mut Criterion) {
     c.bench_function("frame_with_100k_edge_tree", |b| {
         b.iter(|| black_box(frame(black_box(&tree))))
     });
+    // What an app does each frame: refill a kept frame, reusing its allocations.
+    let mut kept = frame(&tree);
+    c.bench_function("frame_refill_100k_edge_tree", |b| {
+        b.iter(|| {
+            kept.lines.clear();
+            kept.push_tree(black_box(&tree.0), &tree.1, &tree.2);
+            black_box(kept.lines.len())
+        })
+    });
 
     let mut headless = match Headless::new() {
         Ok(h) => h,

@@ -3,3 +3,4 @@ pub mod collision;
 pub mod plan;
 pub mod robot;
 pub mod scene;
+pub mod traj;

@@ -4,7 +4,7 @@
 use armviz::robot::ik::{NumericIkOptions, pose_error, puma_closed_form_applies, solve_numeric};
 use armviz::robot::{Convention, Pose, Robot, solve_ik};
 use armviz::scene::builtin_robot;
-use nalgebra::{Matrix4, Rotation3, Vector3};
+use nalgebra::{Matrix4, Rotation3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -99,7 +99,7 @@ fn jacobian_matches_finite_differences() {
                 qp[j] += h;
                 let moved = robot.tool_pose(&qp);
                 let dp = (moved.translation.vector - tool.translation.vector) / h;
-                let dw = (moved.rotation * tool.rotation.inverse()).scaled_axis() / h;
+                let dw = UnitQuaternion::from_rotation_matrix(&(moved.rotation * tool.rotation.inverse())).scaled_axis() / h;
                 for r in 0..3 {
                     assert!((jac[(r, j)] - dp[r]).abs() < 1e-5, "linear row {r} joint {j}");
                     assert!((jac[(r + 3, j)] - dw[r]).abs() < 1e-5, "angular row {r} joint {j}");

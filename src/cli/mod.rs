@@ -5,6 +5,7 @@ mod check;
 mod jsonl;
 mod kinematics;
 mod plan;
+mod traj;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -71,6 +72,13 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
     },
+    /// Sample a trajectory request (joint waypoints or tool poses) as JSON.
+    Traj {
+        request: PathBuf,
+        /// The robot for `poses` requests (default: the seed scene's Puma560).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+    },
     /// Plan a scene: path, shortened waypoints, trajectory and statistics as JSON.
     Plan {
         scene: PathBuf,
@@ -114,6 +122,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             out,
             timings,
         }),
+        Some(Command::Traj { request, scene }) => traj::traj(&request, scene.as_ref()),
         Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),
         None => gui(cli.scene),
     }

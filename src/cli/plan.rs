@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::CliError;
 use crate::plan::{Algorithm, path_length};
 use crate::scene::{Planned, Scene};
+use crate::traj::Sample;
 
 #[derive(Serialize)]
 struct Stats {
@@ -23,10 +24,31 @@ struct Stats {
 }
 
 #[derive(Serialize)]
+struct Smoothing {
+    /// Path points inserted where the smoothed curve collided.
+    inserted_waypoints: usize,
+    rounds: usize,
+    /// Smoothing kept colliding: the trajectory stops at every waypoint instead.
+    stops_at_waypoints: bool,
+    proof_checks: u64,
+}
+
+#[derive(Serialize)]
+struct TrajectoryJson {
+    method: &'static str,
+    durations: Vec<f64>,
+    samples: Vec<Sample>,
+    proven_free: bool,
+    smoothing: Smoothing,
+}
+
+#[derive(Serialize)]
 struct PlanJson<'a> {
     path: &'a [Vec<f64>],
     waypoints: &'a [Vec<f64>],
+    trajectory: TrajectoryJson,
     goal: &'a [f64],
+    shortened: &'a [Vec<f64>],
     stats: Stats,
 }
 
@@ -54,10 +76,28 @@ pub fn load_with_overrides(args: &PlanArgs) -> Result<Scene, CliError> {
 
 fn to_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, CliError> {
     let stats = &planned.search.stats;
+    let smoothed = &planned.smoothed;
+    let samples = smoothed
+        .trajectory
+        .sample(scene.trajectory.dt)
+        .map_err(|e| CliError::input(format!("{}: trajectory.dt: {e}", scene.name)))?;
     let json = PlanJson {
         path: &planned.path,
-        waypoints: &planned.waypoints,
+        waypoints: &smoothed.waypoints,
+        trajectory: TrajectoryJson {
+            method: scene.trajectory.method.name(),
+            durations: smoothed.trajectory.durations().to_vec(),
+            samples,
+            proven_free: true,
+            smoothing: Smoothing {
+                inserted_waypoints: smoothed.inserted,
+                rounds: smoothed.rounds,
+                stops_at_waypoints: smoothed.stops_at_waypoints,
+                proof_checks: smoothed.checks,
+            },
+        },
         goal: &planned.goal,
+        shortened: &planned.shortened,
         stats: Stats {
             planner: scene.planner.algorithm.name().to_string(),
             iterations: stats.iterations,
@@ -67,9 +107,9 @@ fn to_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, Cl
             // Times vary run to run; they are written only on request so that the same scene
             // and seed give byte-identical output.
             plan_ms: if timings { planned.plan_ms } else { 0.0 },
-            smooth_ms: 0.0,
+            smooth_ms: if timings { planned.smooth_ms } else { 0.0 },
             path_length: path_length(&planned.path),
-            waypoints_length: path_length(&planned.waypoints),
+            waypoints_length: path_length(&planned.shortened),
             seed: scene.planner.seed,
         },
     };

@@ -17,7 +17,7 @@ use std::collections::VecDeque;
 
 use super::world::{CollisionWorld, PairDistance, Scratch};
 
-/// Intervals shorter than this (in edge parameter) are not split further: the edge is then
+/// Intervals shorter than this fraction of the span are not split further: the edge is then
 /// reported unproven, which callers treat as blocked.
 const MIN_INTERVAL: f64 = 1e-9;
 /// Upper bound on configuration checks per edge, so a grazing contact cannot stall a query.
@@ -54,15 +54,14 @@ pub struct EdgeScratch {
     weights: Vec<f64>,
     q: Vec<f64>,
     queue: VecDeque<(f64, f64, f64, f64)>,
+    checks: u32,
 }
 
 impl CollisionWorld {
     /// Proves the straight joint-space edge from `a` to `b` free, or finds where it is not.
     pub fn prove_edge(&self, a: &[f64], b: &[f64], scratch: &mut EdgeScratch) -> EdgeReport {
-        let cylinders = self.cylinder_count();
-        scratch.margins.resize(cylinders, 0.0);
         scratch.weights.clear();
-        for k in 0..cylinders {
+        for k in 0..self.cylinder_count() {
             let w = a
                 .iter()
                 .zip(b)
@@ -71,27 +70,66 @@ impl CollisionWorld {
                 .sum::<f64>();
             scratch.weights.push(w);
         }
-        let mut checks = 0u32;
+        self.cover(
+            [0.0, 1.0],
+            |s, q| q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x))),
+            scratch,
+        )
+    }
+
+    /// Proves a joint-space curve free over the parameter interval `span`.
+    ///
+    /// `config_at(s, q)` appends the configuration at parameter s to the empty `q`;
+    /// `weights[k]` must bound how far any point of cylinder k moves per unit of s anywhere on
+    /// the interval (metres per unit). The cover argument of the module comment then applies
+    /// unchanged: an edge is the case `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1].
+    pub fn prove_curve(
+        &self,
+        span: [f64; 2],
+        config_at: impl FnMut(f64, &mut Vec<f64>),
+        weights: &[f64],
+        scratch: &mut EdgeScratch,
+    ) -> EdgeReport {
+        scratch.weights.clear();
+        scratch.weights.extend_from_slice(weights);
+        self.cover(span, config_at, scratch)
+    }
+
+    /// The cover search over `span`, with `scratch.weights` already set.
+    fn cover(
+        &self,
+        span: [f64; 2],
+        mut config_at: impl FnMut(f64, &mut Vec<f64>),
+        scratch: &mut EdgeScratch,
+    ) -> EdgeReport {
+        scratch.margins.resize(self.cylinder_count(), 0.0);
+        let min_interval = MIN_INTERVAL * (span[1] - span[0]).abs().max(f64::MIN_POSITIVE);
+        scratch.checks = 0;
+        let mut radius_at = |s: f64, scratch: &mut EdgeScratch| {
+            scratch.q.clear();
+            config_at(s, &mut scratch.q);
+            self.free_radius(scratch)
+        };
         let verdict = 'search: {
-            let r0 = match self.free_radius(a, b, 0.0, scratch, &mut checks) {
+            let r0 = match radius_at(span[0], scratch) {
                 Ok(r) => r,
-                Err(pair) => break 'search EdgeVerdict::Collides { s: 0.0, pair },
+                Err(pair) => break 'search EdgeVerdict::Collides { s: span[0], pair },
             };
-            let r1 = match self.free_radius(a, b, 1.0, scratch, &mut checks) {
+            let r1 = match radius_at(span[1], scratch) {
                 Ok(r) => r,
-                Err(pair) => break 'search EdgeVerdict::Collides { s: 1.0, pair },
+                Err(pair) => break 'search EdgeVerdict::Collides { s: span[1], pair },
             };
             scratch.queue.clear();
-            scratch.queue.push_back((0.0, r0, 1.0, r1));
+            scratch.queue.push_back((span[0], r0, span[1], r1));
             while let Some((s0, r0, s1, r1)) = scratch.queue.pop_front() {
                 if r0 + r1 >= s1 - s0 {
                     continue;
                 }
                 let mid = 0.5 * (s0 + s1);
-                if s1 - s0 < MIN_INTERVAL || checks >= MAX_CHECKS {
+                if s1 - s0 < min_interval || scratch.checks >= MAX_CHECKS {
                     break 'search EdgeVerdict::Unproven { s: mid };
                 }
-                match self.free_radius(a, b, mid, scratch, &mut checks) {
+                match radius_at(mid, scratch) {
                     Ok(rm) => {
                         scratch.queue.push_back((s0, r0, mid, rm));
                         scratch.queue.push_back((mid, rm, s1, r1));
@@ -101,22 +139,16 @@ impl CollisionWorld {
             }
             EdgeVerdict::Free
         };
-        EdgeReport { verdict, checks }
+        EdgeReport {
+            verdict,
+            checks: scratch.checks,
+        }
     }
 
-    /// Free radius, in edge parameter, around the configuration at `s`; the colliding pair
-    /// (with its true distance) when that configuration is closer than the clearance.
-    fn free_radius(
-        &self,
-        a: &[f64],
-        b: &[f64],
-        s: f64,
-        scratch: &mut EdgeScratch,
-        checks: &mut u32,
-    ) -> Result<f64, PairDistance> {
-        *checks += 1;
-        scratch.q.clear();
-        scratch.q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x)));
+    /// Free radius, in curve parameter, around the configuration in `scratch.q`; the
+    /// colliding pair (with its true distance) when it is closer than the clearance.
+    fn free_radius(&self, scratch: &mut EdgeScratch) -> Result<f64, PairDistance> {
+        scratch.checks += 1;
         let worst = self.cylinder_margins(&scratch.q, &mut scratch.check, &mut scratch.margins);
         if let Some(pair) = worst.filter(|w| w.distance < 0.0) {
             return Err(PairDistance {

@@ -55,8 +55,9 @@ pub struct PlannerConfig {
     pub kp: f64,
     pub max_iterations: u64,
     pub seed: u64,
-    /// Probability of sampling the goal instead of a uniform sample.
-    pub goal_bias: f64,
+    /// Probability of sampling the goal instead of a uniform sample; `None` takes the
+    /// algorithm's default (0 for the seed's RRT, which steers by Kp instead).
+    pub goal_bias: Option<f64>,
     /// Longest extension of RRT-Connect and RRT*, radians (edges are proven, so it can be long).
     pub range: f64,
     /// RRT*: stop improving after this many milliseconds (None: only the iteration budget).
@@ -74,14 +75,22 @@ impl Default for PlannerConfig {
             kp: 1.5,
             max_iterations: 15_000,
             seed: 1,
-            goal_bias: 0.0,
-            range: 20.0_f64.to_radians(),
+            goal_bias: None,
+            range: 45.0_f64.to_radians(),
             time_budget_ms: None,
         }
     }
 }
 
 impl PlannerConfig {
+    /// The goal bias in force for the configured algorithm.
+    pub fn effective_goal_bias(&self) -> f64 {
+        self.goal_bias.unwrap_or(match self.algorithm {
+            Algorithm::Rrt => 0.0,
+            Algorithm::RrtConnect | Algorithm::RrtStar => 0.05,
+        })
+    }
+
     /// The seed's goal tolerance per joint: `step * 10 * factor`.
     pub fn goal_tolerance(&self, dof: usize) -> Vec<f64> {
         (0..dof)

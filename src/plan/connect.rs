@@ -34,7 +34,7 @@ pub fn rrt_connect(world: &CollisionWorld, start: &[f64], goal: &[f64], config: 
 
     for _ in 0..config.max_iterations {
         let other_root = log.node(roots[1 - active] as usize).to_vec();
-        sampler.biased(config.goal_bias, &other_root, &mut sample);
+        sampler.biased(config.effective_goal_bias(), &other_root, &mut sample);
         let (near, _) = trees[active].nearest(&sample).expect("trees have roots");
         let q_near = log.node(near as usize).to_vec();
         let (q_new, _) = steer(&q_near, &sample, config.range);

@@ -70,7 +70,7 @@ pub fn seed_rrt(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
     let mut found = None;
 
     for _ in 0..config.max_iterations {
-        sampler.biased(config.goal_bias, goal, &mut sample);
+        sampler.biased(config.effective_goal_bias(), goal, &mut sample);
         let (near, _) = index.nearest(&sample).expect("the tree has its root");
         let q_near = log.node(near as usize).to_vec();
         let random_direction = unit(&sample.iter().zip(&q_near).map(|(s, n)| s - n).collect::<Vec<_>>());

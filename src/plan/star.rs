@@ -61,7 +61,7 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
         {
             break;
         }
-        sampler.biased(config.goal_bias, goal, &mut sample);
+        sampler.biased(config.effective_goal_bias(), goal, &mut sample);
         let (near, _) = index.nearest(&sample).expect("the tree has its root");
         let q_near = log.node(near as usize).to_vec();
         let dist = distance(&q_near, &sample);

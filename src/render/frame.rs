@@ -204,13 +204,19 @@ fn extend_tree_segments(
     let (lo, hi) = iterations
         .iter()
         .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
-    let scale = if hi > lo { 1.0 / (hi - lo) as f32 } else { 0.0 };
+    // 256 steps are indistinguishable on screen and keep the per-edge work to a lookup.
+    // The darkest end of the map is skipped: it vanishes against the dark background.
+    let lut: [Rgba; 256] = std::array::from_fn(|i| colormap(0.15 + 0.85 * i as f32 / 255.0));
+    let scale = if hi > lo {
+        255.0 / (hi - lo) as f32
+    } else {
+        0.0
+    };
     out.reserve(positions.len());
     for ((&b, parent), &iteration) in positions.iter().zip(parents).zip(iterations) {
         if let Some(p) = *parent {
-            let t = (iteration - lo) as f32 * scale;
-            // Skip the darkest end of the map: it vanishes against the dark background.
-            out.push(LineSegment::new(positions[p], b, colormap(0.15 + 0.85 * t)));
+            let step = ((iteration - lo) as f32 * scale + 0.5) as usize;
+            out.push(LineSegment::new(positions[p], b, lut[step.min(255)]));
         }
     }
 }

@@ -7,6 +7,10 @@
 //! [`DEPTH_FORMAT`] depth. [`SceneTarget`] owns such a pass's textures (MSAA colour, depth and a
 //! single-sample resolve texture) and reads images back; [`BlitPipeline`] draws the resolved
 //! image into a pass without depth (e.g. egui's), and [`Headless`] renders PNGs without a window.
+//!
+//! In an egui-wgpu paint callback (whose pass has no depth and one sample): in `prepare`, call
+//! [`SceneRenderer::prepare`], [`SceneTarget::resize`] and [`SceneTarget::record`] with egui's
+//! encoder; in `paint`, [`BlitPipeline::paint`] with a bind group of [`SceneTarget::view`].
 
 pub mod blit;
 pub mod camera;

@@ -121,6 +121,8 @@ pub struct PlannerFile {
     pub max_iterations: Option<Spanned<i64>>,
     pub seed: Option<Spanned<i64>>,
     pub goal_bias: Option<Spanned<f64>>,
+    pub range_deg: Option<Spanned<f64>>,
+    pub time_budget_ms: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

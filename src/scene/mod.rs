@@ -7,7 +7,6 @@ mod validate;
 
 use std::fmt;
 use std::path::{Component, Path, PathBuf};
-use std::str::FromStr;
 
 pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
 pub use query::{PlanFailure, Planned};
@@ -16,6 +15,7 @@ pub use validate::{MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES};
 use crate::collision::{Ball, CollisionWorld, balls};
 use crate::plan::PlannerConfig;
 use crate::robot::{Pose, Robot};
+use crate::traj::Method;
 use validate::Source;
 
 /// The seed's clearance, metres.
@@ -54,42 +54,10 @@ pub enum Goal {
     Pose(Pose),
 }
 
-/// How a path is smoothed into a trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TrajectoryMethod {
-    #[default]
-    MinJerk,
-    MinSnap,
-    BSpline,
-}
-
-impl TrajectoryMethod {
-    pub const ALL: [TrajectoryMethod; 3] = [Self::MinJerk, Self::MinSnap, Self::BSpline];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::MinJerk => "min-jerk",
-            Self::MinSnap => "min-snap",
-            Self::BSpline => "b-spline",
-        }
-    }
-}
-
-impl FromStr for TrajectoryMethod {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown method `{s}`, expected min-jerk, min-snap or b-spline"))
-    }
-}
-
 /// The `[trajectory]` section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectorySettings {
-    pub method: TrajectoryMethod,
+    pub method: Method,
     pub dt: f64,
     /// Joint speed limit, rad/s, for time allocation.
     pub v_max: f64,
@@ -100,7 +68,7 @@ pub struct TrajectorySettings {
 impl Default for TrajectorySettings {
     fn default() -> Self {
         Self {
-            method: TrajectoryMethod::MinJerk,
+            method: Method::MinJerk,
             dt: 0.01,
             v_max: 1.0,
             a_max: 2.0,

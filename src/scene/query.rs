@@ -8,6 +8,10 @@ use crate::plan::{
     search, shorten,
 };
 use crate::robot::touch_pose;
+use crate::traj::{Smoothed, SmoothingOptions, TrajError, smooth_proven};
+
+/// Rounds of waypoint insertion before smoothing falls back to stopping at each waypoint.
+pub const SMOOTHING_ROUNDS: usize = 16;
 
 /// Why a scene could not be planned.
 #[derive(Debug, Clone, PartialEq)]
@@ -15,6 +19,7 @@ pub enum PlanFailure {
     NoGoal,
     Goal(String),
     Search(Failure),
+    Trajectory(TrajError),
 }
 
 /// A finished search and, when it succeeded, the shortened waypoints.
@@ -24,9 +29,12 @@ pub struct Planned {
     pub search: SearchResult,
     /// Start to goal exactly; every edge proven free.
     pub path: Vec<Vec<f64>>,
-    /// The shortened path the trajectory passes through.
-    pub waypoints: Vec<Vec<f64>>,
+    /// The shortened path, before smoothing inserted any point.
+    pub shortened: Vec<Vec<f64>>,
+    /// The proven trajectory and the waypoints it passes through.
+    pub smoothed: Smoothed,
     pub plan_ms: f64,
+    pub smooth_ms: f64,
 }
 
 impl Scene {
@@ -71,14 +79,33 @@ impl Scene {
         };
         let mut prover = Prover::new(&world);
         let mut sampler = Sampler::new(self.planner.seed ^ 0x5eed, self.robot.limits());
-        let waypoints = shorten(&mut prover, &path, &mut sampler, SHORTCUT_ROUNDS);
+        let shortened = shorten(&mut prover, &path, &mut sampler, SHORTCUT_ROUNDS);
+        let plan_ms = began.elapsed().as_secs_f64() * 1e3;
+        let began = Instant::now();
+        let smoothed = smooth_proven(&world, &shortened, &self.smoothing_options())
+            .map_err(|e| (PlanFailure::Trajectory(e), None))?;
         Ok(Planned {
             goal,
             search: result,
             path,
-            waypoints,
-            plan_ms: began.elapsed().as_secs_f64() * 1e3,
+            shortened,
+            smoothed,
+            plan_ms,
+            smooth_ms: began.elapsed().as_secs_f64() * 1e3,
         })
+    }
+}
+
+impl Scene {
+    /// The `[trajectory]` section as smoothing options (the same limits on every joint).
+    pub fn smoothing_options(&self) -> SmoothingOptions {
+        let dof = self.robot.dof();
+        SmoothingOptions {
+            method: self.trajectory.method,
+            v_max: vec![self.trajectory.v_max; dof],
+            a_max: vec![self.trajectory.a_max; dof],
+            max_rounds: SMOOTHING_ROUNDS,
+        }
     }
 }
 
@@ -88,6 +115,7 @@ impl PlanFailure {
             PlanFailure::NoGoal => format!("scene `{}` has no [goal]", scene.name),
             PlanFailure::Goal(text) => text.clone(),
             PlanFailure::Search(f) => f.describe(Some(&scene.collision_world())),
+            PlanFailure::Trajectory(e) => format!("trajectory: {e}"),
         }
     }
 

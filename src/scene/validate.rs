@@ -9,7 +9,7 @@ use super::file::{
     CylinderFile, GoalFile, LinkFile, ObstacleFile, PlannerFile, RobotFile, RobotSection,
     SceneFile, TrajectoryFile,
 };
-use super::{Goal, Scene, SceneError, TrajectoryMethod, TrajectorySettings};
+use super::{Goal, Scene, SceneError, TrajectorySettings};
 use crate::collision::Ball;
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig};
 use crate::robot::{Convention, Link, LinkCylinder, Pose, Robot, pose_from_rpy};
@@ -359,7 +359,13 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
         if !(0.0..=1.0).contains(&v) {
             return Err(src.at(b, "planner.goal_bias", format!("must be in [0, 1], got {v}")));
         }
-        config.goal_bias = v;
+        config.goal_bias = Some(v);
+    }
+    if let Some(r) = &p.range_deg {
+        config.range = src.positive(r, "planner.range_deg")?.to_radians();
+    }
+    if let Some(t) = &p.time_budget_ms {
+        config.time_budget_ms = Some(src.positive(t, "planner.time_budget_ms")?);
     }
     Ok(config)
 }
@@ -372,7 +378,7 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
     if let Some(m) = &t.method {
         settings.method = m
             .get_ref()
-            .parse::<TrajectoryMethod>()
+            .parse::<crate::traj::Method>()
             .map_err(|e| src.at(m, "trajectory.method", e))?;
     }
     if let Some(dt) = &t.dt {

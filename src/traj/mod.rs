@@ -13,6 +13,7 @@ mod cartesian;
 mod min_jerk;
 mod min_snap;
 mod poly;
+mod proof;
 #[cfg(test)]
 mod reference;
 mod timing;
@@ -24,6 +25,7 @@ pub use cartesian::{CartesianPath, CartesianSample, MoveLOptions, Squad, TimeLaw
 pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
 pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, sample_times};
+pub use proof::{Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven};
 pub use timing::{Trapezoid, allocate_durations, time_scale};
 
 /// Why a trajectory could not be built or sampled.
@@ -149,6 +151,17 @@ pub enum Method {
 }
 
 impl Method {
+    pub const ALL: [Method; 3] = [Method::MinJerk, Method::MinSnap, Method::BSpline];
+
+    /// The name used in scene and request files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::MinJerk => "min-jerk",
+            Method::MinSnap => "min-snap",
+            Method::BSpline => "b-spline",
+        }
+    }
+
     /// Builds the trajectory through `waypoints` with this method and no joint limits.
     pub fn build<W: AsRef<[f64]>>(
         self,
@@ -164,6 +177,17 @@ impl Method {
                     .to_piecewise()
             }
         }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("unknown method `{s}`, expected min-jerk, min-snap or b-spline"))
     }
 }
 

@@ -98,6 +98,21 @@ impl PiecewisePoly {
         }
     }
 
+    /// The trajectories one after another (same joint count and degree).
+    pub fn concatenate(parts: &[PiecewisePoly]) -> Result<Self, TrajError> {
+        let first = parts.first().ok_or(TrajError::TooFewWaypoints(0))?;
+        let mut durations = Vec::new();
+        let mut coeffs = Vec::new();
+        for part in parts {
+            if part.dof != first.dof || part.degree != first.degree {
+                return Err(TrajError::Unsupported("concatenated pieces differ in joints or degree"));
+            }
+            durations.extend_from_slice(&part.durations);
+            coeffs.extend_from_slice(&part.coeffs);
+        }
+        Self::from_normalised(durations, first.dof, first.degree, coeffs, "concatenation")
+    }
+
     fn piece_coeffs(&self, piece: usize, joint: usize) -> &[f64] {
         let n = self.degree + 1;
         let start = (piece * self.dof + joint) * n;
@@ -177,13 +192,23 @@ impl PiecewisePoly {
     /// (convex-hull property), so it is never below the true maximum and only slightly above.
     pub fn derivative_bound(&self, order: usize) -> Vec<f64> {
         let mut bound = vec![0.0_f64; self.dof];
-        for (piece, h) in self.durations.iter().enumerate() {
-            for (j, b) in bound.iter_mut().enumerate() {
-                let d = bernstein::derivative(self.piece_coeffs(piece, j), order);
-                *b = b.max(bernstein::abs_bound(&d, BOUND_PIECES) / h.powi(order as i32));
+        for piece in 0..self.durations.len() {
+            for (b, p) in bound.iter_mut().zip(self.piece_derivative_bound(piece, order)) {
+                *b = b.max(p);
             }
         }
         bound
+    }
+
+    /// The same guaranteed bound over one piece only.
+    pub fn piece_derivative_bound(&self, piece: usize, order: usize) -> Vec<f64> {
+        let h = self.durations[piece];
+        (0..self.dof)
+            .map(|j| {
+                let d = bernstein::derivative(self.piece_coeffs(piece, j), order);
+                bernstein::abs_bound(&d, BOUND_PIECES) / h.powi(order as i32)
+            })
+            .collect()
     }
 }
 

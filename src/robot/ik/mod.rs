@@ -7,7 +7,7 @@ mod numeric;
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 pub use closed_form::puma_closed_form_applies;
 pub use numeric::{NumericIkOptions, solve_numeric};
@@ -43,7 +43,9 @@ pub fn pose_error(robot: &Robot, q: &[f64], target: &Pose) -> (Vector3<f64>, Vec
 /// Twist-like error from `current` to `target`: translation and rotation vector (world frame).
 pub fn pose_error_of(current: &Pose, target: &Pose) -> (Vector3<f64>, Vector3<f64>) {
     let position = target.translation.vector - current.translation.vector;
-    let rotation = (target.rotation * current.rotation.inverse()).scaled_axis();
+    // Through a quaternion: the matrix log's acos loses half the digits for small angles.
+    let delta = target.rotation * current.rotation.inverse();
+    let rotation = UnitQuaternion::from_rotation_matrix(&delta).scaled_axis();
     (position, rotation)
 }
 

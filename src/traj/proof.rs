@@ -1,0 +1,174 @@
+//! Collision proofs of smoothed trajectories, and the smoothing loop that keeps inserting
+//! path points until the curve is proven free (Richter, Bry & Roy's waypoint insertion).
+//!
+//! The proof is the planner's cover argument with time as the parameter: on a piece, joint j
+//! moves no faster than its Bernstein bound V_j, so cylinder k moves at most
+//! `Σ_j R_kj V_j` metres per second and the free radius of a checked instant is its margin
+//! divided by that. Every instant of [0, T] is covered, so `Free` is a proof, not a sample.
+
+use super::{EndConditions, Method, PiecewisePoly, TrajError, allocate_durations, time_scale};
+use crate::collision::{CollisionWorld, EdgeScratch, EdgeVerdict, PairDistance};
+
+/// What proving a trajectory found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryProof {
+    /// The first piece that is not proven free, with the instant and the pair.
+    pub blocked: Option<(usize, f64, Option<PairDistance>)>,
+    pub checks: u64,
+}
+
+impl TrajectoryProof {
+    pub fn is_free(&self) -> bool {
+        self.blocked.is_none()
+    }
+}
+
+/// Proves every instant of `traj` collision-free, piece by piece, stopping at the first piece
+/// that is not.
+pub fn prove_trajectory(world: &CollisionWorld, traj: &PiecewisePoly) -> TrajectoryProof {
+    let mut scratch = EdgeScratch::default();
+    let mut checks = 0u64;
+    let cylinders = world.cylinder_count();
+    let dof = traj.dof();
+    for piece in 0..traj.durations().len() {
+        let speed = traj.piece_derivative_bound(piece, 1);
+        let weights: Vec<f64> = (0..cylinders)
+            .map(|k| (0..dof).map(|j| speed[j] * world.motion_radius(k, j)).sum())
+            .collect();
+        let span = [traj.breaks()[piece], traj.breaks()[piece + 1]];
+        let report = world.prove_curve(
+            span,
+            |t, q| q.extend_from_slice(&traj.eval(t.clamp(span[0], span[1])).q),
+            &weights,
+            &mut scratch,
+        );
+        checks += u64::from(report.checks);
+        match report.verdict {
+            EdgeVerdict::Free => {}
+            EdgeVerdict::Collides { s, pair } => {
+                return TrajectoryProof {
+                    blocked: Some((piece, s, Some(pair))),
+                    checks,
+                };
+            }
+            EdgeVerdict::Unproven { s } => {
+                return TrajectoryProof {
+                    blocked: Some((piece, s, None)),
+                    checks,
+                };
+            }
+        }
+    }
+    TrajectoryProof {
+        blocked: None,
+        checks,
+    }
+}
+
+/// Limits and method of the smoothing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothingOptions {
+    pub method: Method,
+    /// Per-joint speed and acceleration limits (rad/s, rad/s²).
+    pub v_max: Vec<f64>,
+    pub a_max: Vec<f64>,
+    /// Rounds of waypoint insertion before falling back to stopping at each waypoint.
+    pub max_rounds: usize,
+}
+
+/// A proven trajectory and what it took.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Smoothed {
+    pub trajectory: PiecewisePoly,
+    /// The waypoints it passes through (the input plus inserted path points).
+    pub waypoints: Vec<Vec<f64>>,
+    pub inserted: usize,
+    pub rounds: usize,
+    /// True when smoothing kept colliding and the result stops at every waypoint, following
+    /// the straight proven segments exactly.
+    pub stops_at_waypoints: bool,
+    pub checks: u64,
+}
+
+/// Smooths a proven polyline into a trajectory that is itself proven free: build, time-scale
+/// to the limits, prove; where a piece collides, insert the midpoint of its straight segment
+/// (a point of the proven path) and solve again.
+pub fn smooth_proven(
+    world: &CollisionWorld,
+    polyline: &[Vec<f64>],
+    options: &SmoothingOptions,
+) -> Result<Smoothed, TrajError> {
+    let mut waypoints = polyline.to_vec();
+    let mut checks = 0;
+    let mut inserted = 0;
+    for round in 0..=options.max_rounds {
+        let durations = allocate_durations(&waypoints, &options.v_max, &options.a_max, 1e-3)?;
+        let built = options.method.build(&waypoints, &durations, &EndConditions::default())?;
+        let (trajectory, _) = time_scale(&built, &options.v_max, &options.a_max)?;
+        let proof = prove_trajectory(world, &trajectory);
+        checks += proof.checks;
+        let Some((piece, _, _)) = proof.blocked else {
+            return Ok(Smoothed {
+                trajectory,
+                waypoints,
+                inserted,
+                rounds: round,
+                stops_at_waypoints: false,
+                checks,
+            });
+        };
+        // Cubic B-splines split their end segments into two pieces each.
+        let segment = segment_of_piece(&trajectory, &durations, piece);
+        let mid: Vec<f64> = waypoints[segment]
+            .iter()
+            .zip(&waypoints[segment + 1])
+            .map(|(a, b)| 0.5 * (a + b))
+            .collect();
+        waypoints.insert(segment + 1, mid);
+        inserted += 1;
+    }
+    let trajectory = stop_at_each(&waypoints, options)?;
+    let proof = prove_trajectory(world, &trajectory);
+    checks += proof.checks;
+    if !proof.is_free() {
+        // Each piece runs on its straight proven segment, so this cannot happen unless the
+        // polyline itself was not proven.
+        return Err(TrajError::Unsupported("the polyline given to smoothing is not collision-free"));
+    }
+    Ok(Smoothed {
+        trajectory,
+        waypoints,
+        inserted,
+        rounds: options.max_rounds,
+        stops_at_waypoints: true,
+        checks,
+    })
+}
+
+/// The waypoint segment a trajectory piece belongs to.
+fn segment_of_piece(traj: &PiecewisePoly, durations: &[f64], piece: usize) -> usize {
+    if traj.durations().len() == durations.len() {
+        return piece;
+    }
+    let t = 0.5 * (traj.breaks()[piece] + traj.breaks()[piece + 1]);
+    let scale = traj.duration() / durations.iter().sum::<f64>();
+    let mut end = 0.0;
+    for (i, h) in durations.iter().enumerate() {
+        end += h * scale;
+        if t < end {
+            return i;
+        }
+    }
+    durations.len() - 1
+}
+
+/// Rest-to-rest min-jerk on each straight segment: the curve never leaves the polyline.
+fn stop_at_each(waypoints: &[Vec<f64>], options: &SmoothingOptions) -> Result<PiecewisePoly, TrajError> {
+    let durations = allocate_durations(waypoints, &options.v_max, &options.a_max, 1e-3)?;
+    let mut pieces = Vec::new();
+    for (pair, h) in waypoints.windows(2).zip(&durations) {
+        let single = Method::MinJerk.build(pair, &[*h], &EndConditions::default())?;
+        pieces.push(time_scale(&single, &options.v_max, &options.a_max)?.0);
+    }
+    PiecewisePoly::concatenate(&pieces)
+}
