@@ -67,11 +67,11 @@ fn every_planner_solves_every_shipped_scene_with_a_path_the_dense_check_finds_fr
                 .unwrap_or_else(|(f, _)| panic!("{name} with {algorithm}: {}", f.describe(&scene)));
             assert_eq!(planned.path.first(), Some(&scene.start), "{name}/{algorithm}: starts at the start");
             assert_eq!(planned.path.last(), Some(&planned.goal), "{name}/{algorithm}: ends at the goal");
-            assert_eq!(planned.waypoints.first(), planned.path.first());
-            assert_eq!(planned.waypoints.last(), planned.path.last());
-            assert!(path_length(&planned.waypoints) <= path_length(&planned.path) + 1e-9);
+            assert_eq!(planned.shortened.first(), planned.path.first());
+            assert_eq!(planned.shortened.last(), planned.path.last());
+            assert!(path_length(&planned.shortened) <= path_length(&planned.path) + 1e-9);
             let ignored = scene.ignored_obstacles();
-            for (label, path) in [("path", &planned.path), ("waypoints", &planned.waypoints)] {
+            for (label, path) in [("path", &planned.path), ("waypoints", &planned.shortened)] {
                 let d = dense_min_distance(&scene.robot, &scene.obstacles, &ignored, path);
                 // parry works in f32: allow its rounding below the clearance.
                 assert!(d >= scene.clearance - 5e-5, "{name}/{algorithm} {label}: dense check found {d}");
@@ -134,7 +134,7 @@ fn same_seed_same_result_bit_for_bit() {
         let a = s.plan().ok().expect("solves");
         let b = s.plan().ok().expect("solves");
         assert_eq!(a.path, b.path);
-        assert_eq!(a.waypoints, b.waypoints);
+        assert_eq!(a.shortened, b.shortened);
         assert_eq!(a.search.log, b.search.log);
         s.planner.seed += 1;
         let c = s.plan().ok().expect("solves");
@@ -218,7 +218,10 @@ fn the_event_log_replays_every_iteration() {
         }
         // Replaying every rewiring reproduces the final tree the path came from.
         let last = log.snapshot(log.iterations() - 1);
-        let mut at = (last.node_count - 1) as u32;
+        let goal_node = (0..last.node_count)
+            .find(|&i| log.node(i) == planned.goal.as_slice())
+            .expect("the goal is a node");
+        let mut at = goal_node as u32;
         let mut walked = vec![log.node(at as usize).to_vec()];
         if algorithm != Algorithm::RrtConnect {
             while last.parents[at as usize] != armviz::plan::NO_NODE {
@@ -239,10 +242,14 @@ fn a_start_in_collision_is_reported_with_the_pair() {
         center: [wrist.x, wrist.y, wrist.z],
         radius: 0.02,
     });
+    let added = scene.obstacles.len() - 1;
     let (failure, _) = scene.plan().err().expect("cannot plan");
     let text = failure.describe(&scene);
     assert!(text.starts_with("start collides: cylinder "), "{text}");
-    assert!(text.contains("(link ") && text.contains("with obstacle 4") && text.contains("< clearance 0.010 m"), "{text}");
+    assert!(
+        text.contains("(link ") && text.contains(&format!("with obstacle {added}: 0.000 m < clearance 0.010 m")),
+        "{text}"
+    );
 }
 
 #[test]
