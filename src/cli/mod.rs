@@ -5,6 +5,7 @@ mod check;
 mod jsonl;
 mod kinematics;
 mod plan;
+mod snapshot;
 mod traj;
 
 use std::path::PathBuf;
@@ -72,6 +73,27 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
     },
+    /// Render the scene headless to a PNG (the window's picture).
+    Snapshot {
+        scene: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// WIDTHxHEIGHT in pixels (default 960x720).
+        #[arg(long)]
+        size: Option<String>,
+        /// Plan first and draw the tree, the path and the trajectory trail.
+        #[arg(long)]
+        plan: bool,
+        /// Pose the arm at this trajectory time, seconds (implies --plan).
+        #[arg(long)]
+        time: Option<f64>,
+        /// Draw the tree as it stood after this iteration, its sample marked (implies --plan).
+        #[arg(long)]
+        tree_step: Option<usize>,
+        /// AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M of the orbit camera.
+        #[arg(long, allow_hyphen_values = true)]
+        camera: Option<String>,
+    },
     /// Sample a trajectory request (joint waypoints or tool poses) as JSON.
     Traj {
         request: PathBuf,
@@ -121,6 +143,23 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             seed,
             out,
             timings,
+        }),
+        Some(Command::Snapshot {
+            scene,
+            out,
+            size,
+            plan,
+            time,
+            tree_step,
+            camera,
+        }) => snapshot::snapshot(&snapshot::SnapshotArgs {
+            scene,
+            out,
+            size,
+            plan,
+            time,
+            tree_step,
+            camera,
         }),
         Some(Command::Traj { request, scene }) => traj::traj(&request, scene.as_ref()),
         Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),

@@ -17,6 +17,7 @@ pub mod camera;
 pub mod frame;
 pub mod headless;
 pub mod image_diff;
+pub mod scene_view;
 pub mod target;
 
 mod cylinders;
