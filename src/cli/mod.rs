@@ -1,6 +1,7 @@
 //! The command line of CONTRACT.md. Exit status: 0 success, 1 the job could not be done,
 //! 2 bad input; every failure prints one line on stderr.
 
+mod bench;
 mod check;
 mod jsonl;
 mod kinematics;
@@ -73,6 +74,19 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
     },
+    /// Time every planner on scenes (default: the shipped ones) over many seeds.
+    Bench {
+        scenes: Vec<PathBuf>,
+        /// Comma-separated planners (default: all three).
+        #[arg(long)]
+        planners: Option<String>,
+        /// Queries (seeds 1..=N) per scene and planner.
+        #[arg(long, default_value_t = 20)]
+        queries: usize,
+        /// JSON Lines instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Render the scene headless to a PNG (the window's picture).
     Snapshot {
         scene: PathBuf,
@@ -144,6 +158,12 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             out,
             timings,
         }),
+        Some(Command::Bench {
+            scenes,
+            planners,
+            queries,
+            json,
+        }) => bench::bench(&scenes, planners.as_deref(), queries, json),
         Some(Command::Snapshot {
             scene,
             out,

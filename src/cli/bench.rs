@@ -1,0 +1,163 @@
+//! `armviz bench`: every planner on every scene over many seeds, spread over the cores.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::CliError;
+use crate::plan::{Algorithm, Prover, SHORTCUT_ROUNDS, Sampler, path_length, search, shorten};
+use crate::scene::{BUILTIN_SCENES, Scene, builtin_scene};
+
+/// One row of the table: a scene and a planner over `queries` seeds.
+#[derive(Serialize)]
+struct Row {
+    scene: String,
+    planner: &'static str,
+    queries: usize,
+    success_rate: f64,
+    median_ms: f64,
+    p90_ms: f64,
+    median_nodes: f64,
+    median_checks: f64,
+    median_path_length: f64,
+    median_shortened_length: f64,
+    checks_per_second: f64,
+    us_per_edge: f64,
+}
+
+struct Query {
+    solved: bool,
+    ms: f64,
+    nodes: u64,
+    checks: u64,
+    edges: u64,
+    path_length: f64,
+    shortened_length: f64,
+}
+
+fn percentile(values: &mut [f64], p: f64) -> f64 {
+    if values.is_empty() {
+        return f64::NAN;
+    }
+    values.sort_by(f64::total_cmp);
+    let rank = ((values.len() - 1) as f64 * p).round() as usize;
+    values[rank]
+}
+
+fn run_query(scene: &Scene, goal: &[f64], algorithm: Algorithm, seed: u64) -> Query {
+    let mut config = scene.planner.clone();
+    config.algorithm = algorithm;
+    config.seed = seed;
+    let world = scene.collision_world();
+    let began = Instant::now();
+    let result = search(&world, &scene.start, goal, &config);
+    let ms = began.elapsed().as_secs_f64() * 1e3;
+    let (path_len, short_len) = match &result.path {
+        Ok(path) => {
+            let mut prover = Prover::new(&world);
+            let mut sampler = Sampler::new(seed ^ 0x5eed, scene.robot.limits());
+            let short = shorten(&mut prover, path, &mut sampler, SHORTCUT_ROUNDS);
+            (path_length(path), path_length(&short))
+        }
+        Err(_) => (f64::NAN, f64::NAN),
+    };
+    Query {
+        solved: result.path.is_ok(),
+        ms,
+        nodes: result.stats.nodes,
+        checks: result.stats.collision_checks,
+        edges: result.stats.edges,
+        path_length: path_len,
+        shortened_length: short_len,
+    }
+}
+
+pub fn bench(scenes: &[PathBuf], planners: Option<&str>, queries: usize, json: bool) -> Result<(), CliError> {
+    let loaded: Vec<Scene> = if scenes.is_empty() {
+        BUILTIN_SCENES
+            .iter()
+            .map(|(name, _)| builtin_scene(name).expect("built in"))
+            .collect()
+    } else {
+        scenes
+            .iter()
+            .map(|p| Scene::load(p).map_err(|e| CliError::input(e.to_string())))
+            .collect::<Result<_, _>>()?
+    };
+    let algorithms: Vec<Algorithm> = match planners {
+        None => Algorithm::ALL.to_vec(),
+        Some(list) => list
+            .split(',')
+            .map(|p| p.trim().parse().map_err(|e| CliError::input(format!("--planners: {e}"))))
+            .collect::<Result<_, _>>()?,
+    };
+    if queries == 0 {
+        return Err(CliError::input("--queries must be at least 1"));
+    }
+    let mut rows = Vec::new();
+    for scene in &loaded {
+        let goal = scene
+            .goal_configuration()
+            .map_err(|f| CliError::job(format!("{}: {}", scene.name, f.describe(scene))))?;
+        for &algorithm in &algorithms {
+            let results: Vec<Query> = (1..=queries as u64)
+                .into_par_iter()
+                .map(|seed| run_query(scene, &goal, algorithm, seed))
+                .collect();
+            let solved: Vec<&Query> = results.iter().filter(|q| q.solved).collect();
+            let column = |f: &dyn Fn(&Query) -> f64, only_solved: bool| -> Vec<f64> {
+                if only_solved {
+                    solved.iter().map(|q| f(q)).collect()
+                } else {
+                    results.iter().map(f).collect()
+                }
+            };
+            let total_ms: f64 = results.iter().map(|q| q.ms).sum();
+            let total_checks: u64 = results.iter().map(|q| q.checks).sum();
+            let total_edges: u64 = results.iter().map(|q| q.edges).sum();
+            rows.push(Row {
+                scene: scene.name.clone(),
+                planner: algorithm.name(),
+                queries,
+                success_rate: solved.len() as f64 / queries as f64,
+                median_ms: percentile(&mut column(&|q| q.ms, false), 0.5),
+                p90_ms: percentile(&mut column(&|q| q.ms, false), 0.9),
+                median_nodes: percentile(&mut column(&|q| q.nodes as f64, false), 0.5),
+                median_checks: percentile(&mut column(&|q| q.checks as f64, false), 0.5),
+                median_path_length: percentile(&mut column(&|q| q.path_length, true), 0.5),
+                median_shortened_length: percentile(&mut column(&|q| q.shortened_length, true), 0.5),
+                checks_per_second: total_checks as f64 / (total_ms / 1e3),
+                us_per_edge: total_ms * 1e3 / total_edges.max(1) as f64,
+            });
+        }
+    }
+    if json {
+        for row in &rows {
+            println!("{}", serde_json::to_string(row).map_err(|e| CliError::job(e.to_string()))?);
+        }
+        return Ok(());
+    }
+    println!(
+        "{:<10} {:<12} {:>7} {:>10} {:>10} {:>8} {:>9} {:>8} {:>8} {:>10} {:>8}",
+        "scene", "planner", "success", "median ms", "p90 ms", "nodes", "checks", "path", "short", "checks/s", "µs/edge"
+    );
+    for r in &rows {
+        println!(
+            "{:<10} {:<12} {:>6.0}% {:>10.3} {:>10.3} {:>8.0} {:>9.0} {:>8.3} {:>8.3} {:>10.2e} {:>8.2}",
+            r.scene,
+            r.planner,
+            r.success_rate * 100.0,
+            r.median_ms,
+            r.p90_ms,
+            r.median_nodes,
+            r.median_checks,
+            r.median_path_length,
+            r.median_shortened_length,
+            r.checks_per_second,
+            r.us_per_edge
+        );
+    }
+    Ok(())
+}
