@@ -120,39 +120,7 @@ impl NearestIndex {
 
     /// The item nearest `q` and its squared distance; ties go to the earliest inserted.
     pub fn nearest(&self, q: &[f64]) -> Option<(u32, f64)> {
-        let mut best: Option<(u32, f64)> = None;
-        self.nearest_in(0, q, &mut best);
-        best.map(|(slot, d)| (self.items[slot as usize], d))
-    }
-
-    fn nearest_in(&self, at: usize, q: &[f64], best: &mut Option<(u32, f64)>) {
-        match &self.nodes[at] {
-            KdNode::Leaf(slots) => {
-                for &s in slots {
-                    let d = self.distance_sq(s, q);
-                    let better = match *best {
-                        None => true,
-                        Some((bs, bd)) => d < bd || (d == bd && s < bs),
-                    };
-                    if better {
-                        *best = Some((s, d));
-                    }
-                }
-            }
-            KdNode::Split {
-                dim,
-                value,
-                left,
-                right,
-            } => {
-                let gap = q[*dim] - value;
-                let (first, second) = if gap < 0.0 { (*left, *right) } else { (*right, *left) };
-                self.nearest_in(first, q, best);
-                if best.is_none_or(|(_, bd)| gap * gap <= bd) {
-                    self.nearest_in(second, q, best);
-                }
-            }
-        }
+        self.nearest_k(q, 1, f64::INFINITY).into_iter().next()
     }
 
     /// Every item within `radius` of `q`, with squared distances, in insertion order.
@@ -190,6 +158,65 @@ impl NearestIndex {
         out.into_iter()
             .map(|(s, d)| (self.items[s as usize], d))
             .collect()
+    }
+
+    /// The `k` nearest items within `radius` of `q`, nearest first (ties by insertion order).
+    ///
+    /// Cells are pruned by their full squared distance to `q`, kept incrementally per
+    /// dimension (Arya & Mount), not by the one split gap: in six dimensions the one-gap test
+    /// visits most leaves whenever the sample lies far from the tree, as RRT samples do.
+    pub fn nearest_k(&self, q: &[f64], k: usize, radius: f64) -> Vec<(u32, f64)> {
+        let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
+        if k > 0 {
+            let mut offsets = vec![0.0; self.dof];
+            let r2 = if radius.is_finite() { radius * radius } else { f64::INFINITY };
+            self.nearest_k_in(0, q, k, r2, 0.0, &mut offsets, &mut best);
+        }
+        best.into_iter().map(|(d, s)| (self.items[s as usize], d)).collect()
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn nearest_k_in(
+        &self,
+        at: usize,
+        q: &[f64],
+        k: usize,
+        r2: f64,
+        cell_distance: f64,
+        offsets: &mut [f64],
+        best: &mut Vec<(f64, u32)>,
+    ) {
+        // The current bound: the k-th best distance once k are held, else the radius.
+        let bound = |best: &Vec<(f64, u32)>| if best.len() == k { best[k - 1].0 } else { r2 };
+        match &self.nodes[at] {
+            KdNode::Leaf(slots) => {
+                for &s in slots {
+                    let d = self.distance_sq(s, q);
+                    if d <= bound(best) {
+                        let at = best.partition_point(|&(bd, bs)| bd < d || (bd == d && bs < s));
+                        best.insert(at, (d, s));
+                        best.truncate(k);
+                    }
+                }
+            }
+            KdNode::Split {
+                dim,
+                value,
+                left,
+                right,
+            } => {
+                let gap = q[*dim] - value;
+                let (first, second) = if gap < 0.0 { (*left, *right) } else { (*right, *left) };
+                self.nearest_k_in(first, q, k, r2, cell_distance, offsets, best);
+                let old = offsets[*dim];
+                let far_distance = cell_distance - old * old + gap * gap;
+                if far_distance <= bound(best) {
+                    offsets[*dim] = gap;
+                    self.nearest_k_in(second, q, k, r2, far_distance, offsets, best);
+                    offsets[*dim] = old;
+                }
+            }
+        }
     }
 
     /// Linear-scan nearest, the reference the kd-tree is tested and benchmarked against.

@@ -61,7 +61,7 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
         {
             break;
         }
-        sampler.biased(config.effective_goal_bias(), goal, &mut sample);
+        sampler.goal_region(config.effective_goal_bias(), goal, config.range, &mut sample);
         let (near, _) = index.nearest(&sample).expect("the tree has its root");
         let q_near = log.node(near as usize).to_vec();
         let dist = distance(&q_near, &sample);
@@ -82,7 +82,10 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
 
         // Cheapest proven-free parent among the neighbours, tried in order of cost.
         let radius = rewire_radius(gamma, index.len(), dof, config.range);
-        let mut neighbours = index.within(&q_new, radius);
+        // Within the radius, at most k_n = ⌈2e ln n⌉ nearest (the k-nearest form of RRT*,
+        // Karaman & Frazzoli): dense regions near the goal would otherwise return thousands.
+        let k = (2.0 * std::f64::consts::E * (index.len().max(2) as f64).ln()).ceil() as usize;
+        let mut neighbours = index.nearest_k(&q_new, k, radius);
         if !neighbours.iter().any(|(id, _)| *id == near) {
             neighbours.push((near, distance(&q_near, &q_new).powi(2)));
         }

@@ -1,0 +1,250 @@
+//! The document the window edits: the scene, its revision, the pendant's pose, the selection
+//! and the last plan. Every edit goes through [`Model::edit`] so the revision, the dirty flag
+//! and the collision world stay in step.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use glam::Vec3;
+
+use crate::collision::{Ball, CheckReport, CollisionWorld};
+use crate::plan::{EventLog, SearchResult};
+use crate::render::scene_view::{TreeGeometry, tool_point};
+use crate::robot::Robot;
+use crate::scene::{Goal, Planned, Scene};
+use crate::traj::Sample;
+
+/// Points of the tool-point trail and of the plotted curves per trajectory.
+const TRAIL_POINTS: usize = 200;
+const CURVE_POINTS: usize = 600;
+
+pub struct Model {
+    pub scene: Scene,
+    /// The scene's collision world, rebuilt on every edit.
+    pub world: CollisionWorld,
+    /// Bumped by every edit; a plan records the revision it was made for.
+    pub revision: u64,
+    saved_revision: u64,
+    /// Bumped when the scene is replaced wholesale (open, recover), so editors resync.
+    pub generation: u64,
+    /// The file the scene came from and is saved to.
+    pub path: Option<PathBuf>,
+    /// The pendant's pose.
+    pub q: Vec<f64>,
+    pub selected: Option<usize>,
+    pub plan: Option<PlanView>,
+}
+
+impl Model {
+    pub fn new(scene: Scene, path: Option<PathBuf>) -> Self {
+        Self {
+            world: scene.collision_world(),
+            q: scene.start.clone(),
+            scene,
+            revision: 0,
+            saved_revision: 0,
+            generation: 0,
+            path,
+            selected: None,
+            plan: None,
+        }
+    }
+
+    /// Applies an edit to the scene and records it.
+    pub fn edit(&mut self, change: impl FnOnce(&mut Scene)) {
+        change(&mut self.scene);
+        self.revision += 1;
+        self.world = self.scene.collision_world();
+    }
+
+    /// Replaces the whole scene (open, recover); the plan and selection go with the old one.
+    pub fn replace(&mut self, scene: Scene, path: Option<PathBuf>, dirty: bool) {
+        *self = Self {
+            generation: self.generation + 1,
+            revision: self.revision + 1,
+            ..Self::new(scene, path)
+        };
+        self.saved_revision = if dirty { 0 } else { self.revision };
+    }
+
+    pub fn is_dirty(&self) -> bool {
+        self.revision != self.saved_revision
+    }
+
+    pub fn mark_saved(&mut self, path: PathBuf) {
+        self.path = Some(path);
+        self.saved_revision = self.revision;
+    }
+
+    /// The collision state of the pendant's pose.
+    pub fn check(&self) -> CheckReport {
+        self.world.check(&self.q)
+    }
+
+    /// True when the scene changed after the shown plan was requested.
+    pub fn plan_outdated(&self) -> bool {
+        self.plan.as_ref().is_some_and(|p| p.revision != self.revision)
+    }
+
+    /// Moves the pendant, clamped into the joint limits.
+    pub fn set_q(&mut self, q: Vec<f64>) {
+        self.q = clamp_to_limits(&self.scene.robot, q);
+    }
+
+    /// Installs an edited robot unless the start or a joint goal falls outside its limits.
+    pub fn set_robot(&mut self, robot: Robot) -> Result<(), String> {
+        let outside = |what: &str, q: &[f64]| {
+            robot.links.iter().zip(q).enumerate().find_map(|(j, (link, v))| {
+                let [lo, hi] = link.limits;
+                (*v < lo || *v > hi).then(|| {
+                    format!(
+                        "{what} joint {} = {:.1}° is outside the new limits [{:.1}°, {:.1}°]",
+                        j + 1,
+                        v.to_degrees(),
+                        lo.to_degrees(),
+                        hi.to_degrees()
+                    )
+                })
+            })
+        };
+        if let Some(message) = outside("start", &self.scene.start) {
+            return Err(message);
+        }
+        if let Some(Goal::Joints(goal)) = &self.scene.goal
+            && let Some(message) = outside("goal", goal)
+        {
+            return Err(message);
+        }
+        self.q = clamp_to_limits(&robot, std::mem::take(&mut self.q));
+        self.edit(|scene| scene.robot = robot);
+        Ok(())
+    }
+
+    /// Adds an obstacle in front of the arm and selects it.
+    pub fn add_obstacle(&mut self) {
+        self.edit(|scene| {
+            scene.obstacles.push(Ball {
+                center: [0.5, 0.0, 0.6],
+                radius: 0.08,
+            })
+        });
+        self.selected = Some(self.scene.obstacles.len() - 1);
+    }
+
+    /// Copies obstacle `k` a little to the side and selects the copy.
+    pub fn duplicate_obstacle(&mut self, k: usize) {
+        let Some(&ball) = self.scene.obstacles.get(k) else {
+            return;
+        };
+        let mut copy = ball;
+        copy.center[1] += 2.0 * ball.radius + 0.02;
+        self.edit(|scene| scene.obstacles.push(copy));
+        self.selected = Some(self.scene.obstacles.len() - 1);
+    }
+
+    /// Removes obstacle `k`, renumbering a target goal behind it; removing the target itself
+    /// leaves the scene without a goal.
+    pub fn remove_obstacle(&mut self, k: usize) {
+        if k >= self.scene.obstacles.len() {
+            return;
+        }
+        self.edit(|scene| {
+            scene.obstacles.remove(k);
+            scene.goal = match scene.goal.take() {
+                Some(Goal::Target(t)) if t == k => None,
+                Some(Goal::Target(t)) if t > k => Some(Goal::Target(t - 1)),
+                other => other,
+            };
+        });
+        self.selected = match self.selected {
+            Some(s) if s == k => None,
+            Some(s) if s > k => Some(s - 1),
+            other => other,
+        };
+    }
+}
+
+fn clamp_to_limits(robot: &Robot, mut q: Vec<f64>) -> Vec<f64> {
+    q.resize(robot.dof(), 0.0);
+    for (v, link) in q.iter_mut().zip(&robot.links) {
+        *v = v.clamp(link.limits[0], link.limits[1]);
+    }
+    q
+}
+
+/// A finished planning run, with everything the window draws from it computed once (on the
+/// worker thread).
+pub struct PlanView {
+    /// The scene revision the plan was made for.
+    pub revision: u64,
+    pub outcome: Result<Planned, String>,
+    /// The search of a failed run, still worth replaying (e.g. an exhausted budget).
+    pub failed_search: Option<SearchResult>,
+    pub geometry: TreeGeometry,
+    /// Tool-point positions along the trajectory.
+    pub trail: Vec<Vec3>,
+    /// The trajectory sampled evenly for the plots.
+    pub curves: Vec<Sample>,
+    /// Wall-clock time of the whole request (search, shortening, smoothing, proof).
+    pub elapsed_ms: f64,
+    /// Made while an obstacle was dragged.
+    pub live: bool,
+}
+
+impl PlanView {
+    /// Plans `scene` (blocking) and derives what the window needs.
+    pub fn compute(scene: &Scene, revision: u64, live: bool) -> Self {
+        let began = Instant::now();
+        let result = scene.plan();
+        let (outcome, failed_search) = match result {
+            Ok(planned) => (Ok(planned), None),
+            Err((failure, search)) => (Err(failure.describe(scene)), search),
+        };
+        let log = match (&outcome, &failed_search) {
+            (Ok(p), _) => Some(&p.search.log),
+            (Err(_), search) => search.as_ref().map(|s| &s.log),
+        };
+        let geometry = log
+            .map(|log| TreeGeometry::new(&scene.robot, log))
+            .unwrap_or_default();
+        let (trail, curves) = match &outcome {
+            Ok(p) => {
+                let traj = &p.smoothed.trajectory;
+                let at = |i: usize, n: usize| traj.duration() * i as f64 / n as f64;
+                let trail = (0..=TRAIL_POINTS)
+                    .map(|i| tool_point(&scene.robot, &traj.eval(at(i, TRAIL_POINTS)).q))
+                    .collect();
+                let curves = (0..=CURVE_POINTS).map(|i| traj.eval(at(i, CURVE_POINTS))).collect();
+                (trail, curves)
+            }
+            Err(_) => (Vec::new(), Vec::new()),
+        };
+        Self {
+            revision,
+            outcome,
+            failed_search,
+            geometry,
+            trail,
+            curves,
+            elapsed_ms: began.elapsed().as_secs_f64() * 1e3,
+            live,
+        }
+    }
+
+    /// The search log to replay, if the run got as far as searching.
+    pub fn log(&self) -> Option<&EventLog> {
+        match &self.outcome {
+            Ok(p) => Some(&p.search.log),
+            Err(_) => self.failed_search.as_ref().map(|s| &s.log),
+        }
+    }
+
+    pub fn planned(&self) -> Option<&Planned> {
+        self.outcome.as_ref().ok()
+    }
+
+    /// Trajectory duration, seconds.
+    pub fn duration(&self) -> Option<f64> {
+        self.planned().map(|p| p.smoothed.trajectory.duration())
+    }
+}
