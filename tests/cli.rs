@@ -41,15 +41,27 @@ fn scratch(name: &str) -> PathBuf {
 
 #[test]
 fn fk_answers_each_line_in_order() {
-    let out = armviz(&["fk"], "{\"q\":[0,0,0,0,0,0]}\n\n{\"q\":[0.5,0,0,0,0,0]}\n");
+    let out = armviz(
+        &["fk"],
+        "{\"q\":[0,0,0,0,0,0]}\n\n{\"q\":[0.5,0,0,0,0,0]}\n",
+    );
     assert!(out.status.success(), "{}", stderr(&out));
     let lines = stdout_lines(&out);
     assert_eq!(lines.len(), 2);
     let frames = lines[0]["frames"].as_array().expect("frames");
     assert_eq!(frames.len(), 6);
-    let f3: Vec<f64> = frames[2].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    let f3: Vec<f64> = frames[2]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
     assert_eq!(f3.len(), 16);
-    assert!((f3[3] - 0.4318).abs() < 1e-12 && (f3[7] - 0.14909).abs() < 1e-12 && (f3[11] - 0.62).abs() < 1e-12);
+    assert!(
+        (f3[3] - 0.4318).abs() < 1e-12
+            && (f3[7] - 0.14909).abs() < 1e-12
+            && (f3[11] - 0.62).abs() < 1e-12
+    );
     let jac = lines[1]["jacobian"].as_array().expect("jacobian");
     assert_eq!(jac.len(), 6);
     assert_eq!(jac[0].as_array().unwrap().len(), 6);
@@ -61,13 +73,21 @@ fn fk_answers_each_line_in_order() {
 fn a_bad_line_exits_2_naming_its_line_number() {
     let out = armviz(&["fk"], "{\"q\":[0,0,0,0,0,0]}\n{\"q\":[0,0,0]}\n");
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("stdin:2: q has 3 values, the robot has 6 joints"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("stdin:2: q has 3 values, the robot has 6 joints"),
+        "{}",
+        stderr(&out)
+    );
     let out = armviz(&["check"], "not json\n");
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("stdin:1:"), "{}", stderr(&out));
     let out = armviz(&["fk"], "{\"q\":[0,0,0,0,0,0], \"extra\": 1}\n");
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("unknown field `extra`"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("unknown field `extra`"),
+        "{}",
+        stderr(&out)
+    );
 }
 
 #[test]
@@ -80,7 +100,10 @@ fn check_reports_distance_and_the_closest_pair() {
     assert_eq!(answer["collides"], true);
     assert_eq!(answer["closest"]["cylinder"], 2);
     assert_eq!(answer["closest"]["obstacle"], 0);
-    let far = armviz(&["check"], "{\"q\":[0,0,0,0,0,0],\"obstacles\":[{\"center\":[3,3,3],\"radius\":0.1}],\"clearance\":0.0}\n");
+    let far = armviz(
+        &["check"],
+        "{\"q\":[0,0,0,0,0,0],\"obstacles\":[{\"center\":[3,3,3],\"radius\":0.1}],\"clearance\":0.0}\n",
+    );
     assert_eq!(stdout_lines(&far)[0]["collides"], false);
 }
 
@@ -96,7 +119,18 @@ fn ik_round_trips_fk_and_reports_unreachable_poses() {
         .collect();
     let request = format!(
         "{{\"position\":[{},{},{}],\"rotation\":[[{},{},{}],[{},{},{}],[{},{},{}]],\"near\":{q:?}}}\n",
-        frame[3], frame[7], frame[11], frame[0], frame[1], frame[2], frame[4], frame[5], frame[6], frame[8], frame[9], frame[10]
+        frame[3],
+        frame[7],
+        frame[11],
+        frame[0],
+        frame[1],
+        frame[2],
+        frame[4],
+        frame[5],
+        frame[6],
+        frame[8],
+        frame[9],
+        frame[10]
     );
     let out = armviz(&["ik"], &request);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -109,13 +143,30 @@ fn ik_round_trips_fk_and_reports_unreachable_poses() {
     for (a, b) in first.iter().zip(q) {
         assert!((a - b).abs() < 1e-9);
     }
-    let far = armviz(&["ik"], "{\"position\":[5,0,0],\"rotation\":[[1,0,0],[0,1,0],[0,0,1]]}\n");
+    let far = armviz(
+        &["ik"],
+        "{\"position\":[5,0,0],\"rotation\":[[1,0,0],[0,1,0],[0,0,1]]}\n",
+    );
     assert_eq!(far.status.code(), Some(1));
-    assert_eq!(stdout_lines(&far)[0]["solutions"].as_array().map(Vec::len), Some(0));
-    assert!(stderr(&far).contains("stdin:1: pose unreachable"), "{}", stderr(&far));
-    let bad = armviz(&["ik"], "{\"position\":[0.5,0,0.5],\"rotation\":[[2,0,0],[0,1,0],[0,0,1]]}\n");
+    assert_eq!(
+        stdout_lines(&far)[0]["solutions"].as_array().map(Vec::len),
+        Some(0)
+    );
+    assert!(
+        stderr(&far).contains("stdin:1: pose unreachable"),
+        "{}",
+        stderr(&far)
+    );
+    let bad = armviz(
+        &["ik"],
+        "{\"position\":[0.5,0,0.5],\"rotation\":[[2,0,0],[0,1,0],[0,0,1]]}\n",
+    );
     assert_eq!(bad.status.code(), Some(2));
-    assert!(stderr(&bad).contains("not a rotation matrix"), "{}", stderr(&bad));
+    assert!(
+        stderr(&bad).contains("not a rotation matrix"),
+        "{}",
+        stderr(&bad)
+    );
 }
 
 const VALID_HEAD: &str = "name = \"t\"\nclearance = 0.01\n";
@@ -135,10 +186,24 @@ fn scene_error(name: &str, scene: &str, robot: Option<&str>) -> (Option<i32>, St
 fn expect_scene_error(name: &str, scene: &str, robot: Option<&str>, line: usize, needle: &str) {
     let (code, err) = scene_error(name, scene, robot);
     assert_eq!(code, Some(2), "{name}: {err}");
-    let file = if robot.is_some() && needle.starts_with("robot.toml") { "robot.toml" } else { "scene.toml" };
-    assert!(err.contains(&format!("{file}:{line}:")), "{name}: expected {file}:{line} in: {err}");
-    assert!(err.contains(needle.trim_start_matches("robot.toml ")), "{name}: expected `{needle}` in: {err}");
-    assert_eq!(err.trim().lines().count(), 1, "{name}: one line expected: {err}");
+    let file = if robot.is_some() && needle.starts_with("robot.toml") {
+        "robot.toml"
+    } else {
+        "scene.toml"
+    };
+    assert!(
+        err.contains(&format!("{file}:{line}:")),
+        "{name}: expected {file}:{line} in: {err}"
+    );
+    assert!(
+        err.contains(needle.trim_start_matches("robot.toml ")),
+        "{name}: expected `{needle}` in: {err}"
+    );
+    assert_eq!(
+        err.trim().lines().count(),
+        1,
+        "{name}: one line expected: {err}"
+    );
 }
 
 const ROBOT: &str = "name = \"two\"\nconvention = \"modified\"\n\n[[links]]\nalpha = 0.0\na = 0.0\nd = 0.0\nlimits = [-3.0, 3.0]\n\n[[links]]\nalpha = 0.0\na = 0.5\nd = 0.0\nlimits = [-3.0, 3.0]\n\n[[cylinders]]\nframe = 2\naxis = \"x\"\nfrom = 0.0\nto = 0.4\nradius = 0.05\n";
@@ -146,29 +211,148 @@ const ROBOT: &str = "name = \"two\"\nconvention = \"modified\"\n\n[[links]]\nalp
 #[test]
 fn every_kind_of_bad_scene_input_is_one_line_naming_file_line_and_key() {
     let ok_obstacle = "[[obstacles]]\ncenter = [0.5, 0.0, 0.5]\nradius = 0.1\n";
-    expect_scene_error("nan", &format!("{VALID_HEAD}[[obstacles]]\ncenter = [nan, 0.0, 0.5]\nradius = 0.1\n"), None, 4, "obstacles[0].center");
-    expect_scene_error("radius", &format!("{VALID_HEAD}{ok_obstacle}[[obstacles]]\ncenter = [0.5, 0.0, 0.5]\nradius = -0.1\n"), None, 8, "obstacles[1].radius (obstacle 1): must be > 0");
-    expect_scene_error("unknown", &format!("{VALID_HEAD}[[obstacles]]\ncenter = [0.5, 0.0, 0.5]\nradius = 0.1\ncolour = 3\n"), None, 6, "unknown field `colour`");
-    expect_scene_error("unknown-top", &format!("{VALID_HEAD}speed = 3\n"), None, 3, "unknown field `speed`");
-    expect_scene_error("start-len", &format!("{VALID_HEAD}[start]\nq = [0.0, 0.0]\n"), None, 4, "start.q: has 2 values, the robot has 6 joints");
-    expect_scene_error("start-limits", &format!("{VALID_HEAD}[start]\nq = [0.0, 0.0, 4.0, 0.0, 0.0, 0.0]\n"), None, 4, "joint 3 = 4 is outside its limits");
-    expect_scene_error("two-goals", &format!("{VALID_HEAD}{ok_obstacle}[goal]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\ntarget = 0\n"), None, 6, "give exactly one of `q`, `target` or `pose`");
-    expect_scene_error("target", &format!("{VALID_HEAD}{ok_obstacle}[goal]\ntarget = 3\n"), None, 7, "goal.target: obstacle 3 does not exist");
-    expect_scene_error("limits-override", &format!("{VALID_HEAD}[robot]\nlimits = [[1.0, -1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0]]\n"), None, 4, "robot.limits[0] (joint 1): lower limit 1 must be < upper limit -1");
-    expect_scene_error("planner", &format!("{VALID_HEAD}[planner]\nalgorithm = \"prm\"\n"), None, 4, "unknown planner `prm`");
-    expect_scene_error("step", &format!("{VALID_HEAD}[planner]\nstep_deg = 0.0\n"), None, 4, "planner.step_deg: must be > 0");
-    expect_scene_error("dt", &format!("{VALID_HEAD}[trajectory]\ndt = -0.01\n"), None, 4, "trajectory.dt: must be > 0");
-    let robot_scene = format!("{VALID_HEAD}[robot]\nfile = \"robot.toml\"\n[start]\nq = [0.0, 0.0]\n");
+    expect_scene_error(
+        "nan",
+        &format!("{VALID_HEAD}[[obstacles]]\ncenter = [nan, 0.0, 0.5]\nradius = 0.1\n"),
+        None,
+        4,
+        "obstacles[0].center",
+    );
+    expect_scene_error(
+        "radius",
+        &format!(
+            "{VALID_HEAD}{ok_obstacle}[[obstacles]]\ncenter = [0.5, 0.0, 0.5]\nradius = -0.1\n"
+        ),
+        None,
+        8,
+        "obstacles[1].radius (obstacle 1): must be > 0",
+    );
+    expect_scene_error(
+        "unknown",
+        &format!("{VALID_HEAD}[[obstacles]]\ncenter = [0.5, 0.0, 0.5]\nradius = 0.1\ncolour = 3\n"),
+        None,
+        6,
+        "unknown field `colour`",
+    );
+    expect_scene_error(
+        "unknown-top",
+        &format!("{VALID_HEAD}speed = 3\n"),
+        None,
+        3,
+        "unknown field `speed`",
+    );
+    expect_scene_error(
+        "start-len",
+        &format!("{VALID_HEAD}[start]\nq = [0.0, 0.0]\n"),
+        None,
+        4,
+        "start.q: has 2 values, the robot has 6 joints",
+    );
+    expect_scene_error(
+        "start-limits",
+        &format!("{VALID_HEAD}[start]\nq = [0.0, 0.0, 4.0, 0.0, 0.0, 0.0]\n"),
+        None,
+        4,
+        "joint 3 = 4 is outside its limits",
+    );
+    expect_scene_error(
+        "two-goals",
+        &format!(
+            "{VALID_HEAD}{ok_obstacle}[goal]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\ntarget = 0\n"
+        ),
+        None,
+        6,
+        "give exactly one of `q`, `target` or `pose`",
+    );
+    expect_scene_error(
+        "target",
+        &format!("{VALID_HEAD}{ok_obstacle}[goal]\ntarget = 3\n"),
+        None,
+        7,
+        "goal.target: obstacle 3 does not exist",
+    );
+    expect_scene_error(
+        "limits-override",
+        &format!(
+            "{VALID_HEAD}[robot]\nlimits = [[1.0, -1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0], [0.0, 1.0]]\n"
+        ),
+        None,
+        4,
+        "robot.limits[0] (joint 1): lower limit 1 must be < upper limit -1",
+    );
+    expect_scene_error(
+        "planner",
+        &format!("{VALID_HEAD}[planner]\nalgorithm = \"prm\"\n"),
+        None,
+        4,
+        "unknown planner `prm`",
+    );
+    expect_scene_error(
+        "step",
+        &format!("{VALID_HEAD}[planner]\nstep_deg = 0.0\n"),
+        None,
+        4,
+        "planner.step_deg: must be > 0",
+    );
+    expect_scene_error(
+        "dt",
+        &format!("{VALID_HEAD}[trajectory]\ndt = -0.01\n"),
+        None,
+        4,
+        "trajectory.dt: must be > 0",
+    );
+    let robot_scene =
+        format!("{VALID_HEAD}[robot]\nfile = \"robot.toml\"\n[start]\nq = [0.0, 0.0]\n");
     let (code, err) = scene_error("robot-ok", &robot_scene, Some(ROBOT));
     assert_eq!(code, Some(0), "a valid robot file loads: {err}");
-    expect_scene_error("frame", &robot_scene, Some(&ROBOT.replace("frame = 2", "frame = 3")), 17, "robot.toml cylinders[0].frame (cylinder 0): frame 3 is outside 1..2");
-    expect_scene_error("axis", &robot_scene, Some(&ROBOT.replace("axis = \"x\"", "axis = \"w\"")), 18, "robot.toml unknown variant `w`");
-    expect_scene_error("from-to", &robot_scene, Some(&ROBOT.replace("to = 0.4", "to = -0.4")), 20, "robot.toml cylinders[0].to (cylinder 0): `from` (0) must be < `to` (-0.4)");
-    expect_scene_error("link-limits", &robot_scene, Some(&ROBOT.replace("limits = [-3.0, 3.0]\n\n[[cylinders]]", "limits = [3.0, 3.0]\n\n[[cylinders]]")), 14, "robot.toml links[1].limits (joint 2)");
-    expect_scene_error("cyl-radius", &robot_scene, Some(&ROBOT.replace("radius = 0.05", "radius = 0.0")), 21, "robot.toml cylinders[0].radius (cylinder 0): must be > 0");
-    let (code, err) = scene_error("missing-robot", &format!("{VALID_HEAD}[robot]\nfile = \"nope.toml\"\n"), None);
+    expect_scene_error(
+        "frame",
+        &robot_scene,
+        Some(&ROBOT.replace("frame = 2", "frame = 3")),
+        17,
+        "robot.toml cylinders[0].frame (cylinder 0): frame 3 is outside 1..2",
+    );
+    expect_scene_error(
+        "axis",
+        &robot_scene,
+        Some(&ROBOT.replace("axis = \"x\"", "axis = \"w\"")),
+        18,
+        "robot.toml unknown variant `w`",
+    );
+    expect_scene_error(
+        "from-to",
+        &robot_scene,
+        Some(&ROBOT.replace("to = 0.4", "to = -0.4")),
+        20,
+        "robot.toml cylinders[0].to (cylinder 0): `from` (0) must be < `to` (-0.4)",
+    );
+    expect_scene_error(
+        "link-limits",
+        &robot_scene,
+        Some(&ROBOT.replace(
+            "limits = [-3.0, 3.0]\n\n[[cylinders]]",
+            "limits = [3.0, 3.0]\n\n[[cylinders]]",
+        )),
+        14,
+        "robot.toml links[1].limits (joint 2)",
+    );
+    expect_scene_error(
+        "cyl-radius",
+        &robot_scene,
+        Some(&ROBOT.replace("radius = 0.05", "radius = 0.0")),
+        21,
+        "robot.toml cylinders[0].radius (cylinder 0): must be > 0",
+    );
+    let (code, err) = scene_error(
+        "missing-robot",
+        &format!("{VALID_HEAD}[robot]\nfile = \"nope.toml\"\n"),
+        None,
+    );
     assert_eq!(code, Some(2));
-    assert!(err.contains("scene.toml:4: robot.file: cannot read robot file"), "{err}");
+    assert!(
+        err.contains("scene.toml:4: robot.file: cannot read robot file"),
+        "{err}"
+    );
     let (code, err) = scene_error("syntax", &format!("{VALID_HEAD}[[obstacles]\n"), None);
     assert_eq!(code, Some(2));
     assert!(err.contains("scene.toml:3:"), "{err}");
@@ -178,5 +362,9 @@ fn every_kind_of_bad_scene_input_is_one_line_naming_file_line_and_key() {
 fn a_missing_scene_file_is_named() {
     let out = armviz(&["fk", "--scene", "/nonexistent/scene.toml"], "");
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("/nonexistent/scene.toml: cannot read"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("/nonexistent/scene.toml: cannot read"),
+        "{}",
+        stderr(&out)
+    );
 }

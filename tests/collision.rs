@@ -23,12 +23,24 @@ fn centred(half_height: f64, radius: f64) -> PosedCylinder {
 fn parry_distance(h: f64, r: f64, center: [f64; 3], ball_r: f64) -> f64 {
     let cyl = PCylinder::new(h as f32, r as f32);
     let ball = PBall::new(ball_r as f32);
-    let at = Pose::from_translation(Vec3::new(center[0] as f32, center[1] as f32, center[2] as f32));
-    parry3d::query::distance(&Pose::identity(), &cyl, &at, &ball).expect("supported pair").distance as f64
+    let at = Pose::from_translation(Vec3::new(
+        center[0] as f32,
+        center[1] as f32,
+        center[2] as f32,
+    ));
+    parry3d::query::distance(&Pose::identity(), &cyl, &at, &ball)
+        .expect("supported pair")
+        .distance as f64
 }
 
 fn check_against_parry(h: f64, r: f64, center: [f64; 3], ball_r: f64) {
-    let ours = cylinder_ball_distance(&centred(h, r), &Ball { center, radius: ball_r });
+    let ours = cylinder_ball_distance(
+        &centred(h, r),
+        &Ball {
+            center,
+            radius: ball_r,
+        },
+    );
     let theirs = parry_distance(h, r, center, ball_r);
     // parry3d computes in f32 (GJK); agreement to ~1e-5 m is what f32 allows at this scale.
     assert!(
@@ -87,7 +99,10 @@ fn a_ball_on_the_axis_past_the_cap_is_measured_to_the_cap_face() {
 fn overlap_is_zero_distance() {
     let cylinder = centred(0.2, 0.1);
     for center in [[0.0, 0.0, 0.0], [0.12, 0.1, 0.0], [0.0, 0.21, 0.0]] {
-        let ball = Ball { center, radius: 0.05 };
+        let ball = Ball {
+            center,
+            radius: 0.05,
+        };
         assert_eq!(cylinder_ball_distance(&cylinder, &ball), 0.0);
     }
 }

@@ -55,8 +55,12 @@ fn reference_fk(robot: &Robot, q: &[f64]) -> Vec<Matrix4<f64>> {
     for (l, qi) in robot.links.iter().zip(q) {
         let theta = qi + l.offset;
         let step = match robot.convention {
-            Convention::Modified => rot_x(l.alpha) * trans(l.a, 0.0, 0.0) * rot_z(theta) * trans(0.0, 0.0, l.d),
-            Convention::Standard => rot_z(theta) * trans(0.0, 0.0, l.d) * trans(l.a, 0.0, 0.0) * rot_x(l.alpha),
+            Convention::Modified => {
+                rot_x(l.alpha) * trans(l.a, 0.0, 0.0) * rot_z(theta) * trans(0.0, 0.0, l.d)
+            }
+            Convention::Standard => {
+                rot_z(theta) * trans(0.0, 0.0, l.d) * trans(l.a, 0.0, 0.0) * rot_x(l.alpha)
+            }
         };
         t *= step;
         out.push(t);
@@ -99,10 +103,20 @@ fn jacobian_matches_finite_differences() {
                 qp[j] += h;
                 let moved = robot.tool_pose(&qp);
                 let dp = (moved.translation.vector - tool.translation.vector) / h;
-                let dw = UnitQuaternion::from_rotation_matrix(&(moved.rotation * tool.rotation.inverse())).scaled_axis() / h;
+                let dw = UnitQuaternion::from_rotation_matrix(
+                    &(moved.rotation * tool.rotation.inverse()),
+                )
+                .scaled_axis()
+                    / h;
                 for r in 0..3 {
-                    assert!((jac[(r, j)] - dp[r]).abs() < 1e-5, "linear row {r} joint {j}");
-                    assert!((jac[(r + 3, j)] - dw[r]).abs() < 1e-5, "angular row {r} joint {j}");
+                    assert!(
+                        (jac[(r, j)] - dp[r]).abs() < 1e-5,
+                        "linear row {r} joint {j}"
+                    );
+                    assert!(
+                        (jac[(r + 3, j)] - dw[r]).abs() < 1e-5,
+                        "angular row {r} joint {j}"
+                    );
                 }
             }
         }
@@ -124,10 +138,19 @@ fn closed_form_ik_finds_every_branch_and_the_true_configuration() {
         let q = random_q(&mut rng, &robot);
         let target: Pose = robot.tool_pose(&q);
         let solutions = solve_ik(&robot, &target, &[0.0; 6]);
-        assert!(!solutions.is_empty() && solutions.len() <= 8, "{} solutions", solutions.len());
+        assert!(
+            !solutions.is_empty() && solutions.len() <= 8,
+            "{} solutions",
+            solutions.len()
+        );
         for s in &solutions {
             let (p, r) = pose_error(&robot, s, &target);
-            assert!(p.norm() <= 1e-9 && r.norm() <= 1e-9, "residual {} {}", p.norm(), r.norm());
+            assert!(
+                p.norm() <= 1e-9 && r.norm() <= 1e-9,
+                "residual {} {}",
+                p.norm(),
+                r.norm()
+            );
             assert!(robot.within_limits(s));
         }
         let found = solutions

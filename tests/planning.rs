@@ -7,7 +7,7 @@ use armviz::plan::{
     path_length, search, shorten,
 };
 use armviz::robot::Robot;
-use armviz::scene::{BUILTIN_SCENES, PlanFailure, builtin_robot, builtin_scene};
+use armviz::scene::{BUILTIN_SCENES, PlanError, PlanFailure, builtin_robot, builtin_scene};
 use parry3d::math::{Pose as PPose, Rot3, Vec3};
 use parry3d::shape::{Ball as PBall, Cylinder as PCylinder};
 use rand::{RngExt, SeedableRng};
@@ -26,14 +26,23 @@ fn parry_min_distance(robot: &Robot, obstacles: &[Ball], ignored: &[usize], q: &
         let y = Vec3::Y;
         let a = Vec3::new(axis.x as f32, axis.y as f32, axis.z as f32);
         let rotation = Rot3::from_rotation_arc(y, a);
-        let pose = PPose::from_parts(Vec3::new(centre.x as f32, centre.y as f32, centre.z as f32), rotation);
+        let pose = PPose::from_parts(
+            Vec3::new(centre.x as f32, centre.y as f32, centre.z as f32),
+            rotation,
+        );
         let shape = PCylinder::new((0.5 * (c.to - c.from)) as f32, c.radius as f32);
         for (j, b) in obstacles.iter().enumerate() {
             if ignored.contains(&j) {
                 continue;
             }
-            let at = PPose::from_translation(Vec3::new(b.center[0] as f32, b.center[1] as f32, b.center[2] as f32));
-            let d = parry3d::query::distance(&pose, &shape, &at, &PBall::new(b.radius as f32)).expect("supported").distance as f64;
+            let at = PPose::from_translation(Vec3::new(
+                b.center[0] as f32,
+                b.center[1] as f32,
+                b.center[2] as f32,
+            ));
+            let d = parry3d::query::distance(&pose, &shape, &at, &PBall::new(b.radius as f32))
+                .expect("supported")
+                .distance as f64;
             best = best.min(d);
         }
     }
@@ -41,15 +50,28 @@ fn parry_min_distance(robot: &Robot, obstacles: &[Ball], ignored: &[usize], q: &
 }
 
 /// Sweeps every edge at ≤ 0.1° per joint and returns the smallest distance seen.
-fn dense_min_distance(robot: &Robot, obstacles: &[Ball], ignored: &[usize], path: &[Vec<f64>]) -> f64 {
+fn dense_min_distance(
+    robot: &Robot,
+    obstacles: &[Ball],
+    ignored: &[usize],
+    path: &[Vec<f64>],
+) -> f64 {
     let step = 0.1_f64.to_radians();
     let mut best = f64::INFINITY;
     for w in path.windows(2) {
-        let span = w[0].iter().zip(&w[1]).map(|(a, b)| (b - a).abs()).fold(0.0, f64::max);
+        let span = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0, f64::max);
         let n = (span / step).ceil().max(1.0) as usize;
         for i in 0..=n {
             let s = i as f64 / n as f64;
-            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+            let q: Vec<f64> = w[0]
+                .iter()
+                .zip(&w[1])
+                .map(|(a, b)| a + s * (b - a))
+                .collect();
             best = best.min(parry_min_distance(robot, obstacles, ignored, &q));
         }
     }
@@ -62,11 +84,19 @@ fn every_planner_solves_every_shipped_scene_with_a_path_the_dense_check_finds_fr
         let mut scene = builtin_scene(name).expect("built in");
         for algorithm in Algorithm::ALL {
             scene.planner.algorithm = algorithm;
-            let planned = scene
-                .plan()
-                .unwrap_or_else(|(f, _)| panic!("{name} with {algorithm}: {}", f.describe(&scene)));
-            assert_eq!(planned.path.first(), Some(&scene.start), "{name}/{algorithm}: starts at the start");
-            assert_eq!(planned.path.last(), Some(&planned.goal), "{name}/{algorithm}: ends at the goal");
+            let planned = scene.plan().unwrap_or_else(|e| {
+                panic!("{name} with {algorithm}: {}", e.failure.describe(&scene))
+            });
+            assert_eq!(
+                planned.path.first(),
+                Some(&scene.start),
+                "{name}/{algorithm}: starts at the start"
+            );
+            assert_eq!(
+                planned.path.last(),
+                Some(&planned.goal),
+                "{name}/{algorithm}: ends at the goal"
+            );
             assert_eq!(planned.shortened.first(), planned.path.first());
             assert_eq!(planned.shortened.last(), planned.path.last());
             assert!(path_length(&planned.shortened) <= path_length(&planned.path) + 1e-9);
@@ -74,7 +104,10 @@ fn every_planner_solves_every_shipped_scene_with_a_path_the_dense_check_finds_fr
             for (label, path) in [("path", &planned.path), ("waypoints", &planned.shortened)] {
                 let d = dense_min_distance(&scene.robot, &scene.obstacles, &ignored, path);
                 // parry works in f32: allow its rounding below the clearance.
-                assert!(d >= scene.clearance - 5e-5, "{name}/{algorithm} {label}: dense check found {d}");
+                assert!(
+                    d >= scene.clearance - 5e-5,
+                    "{name}/{algorithm} {label}: dense check found {d}"
+                );
             }
         }
     }
@@ -98,7 +131,10 @@ fn a_thin_obstacle_between_ten_samples_is_caught_by_the_proof() {
         0.01,
     );
     let seed_check_accepts = (0..=10).all(|i| !world.check(&lerp(i as f64 / 10.0)).collides());
-    assert!(seed_check_accepts, "the 10-sample check must miss this ball for the test to mean anything");
+    assert!(
+        seed_check_accepts,
+        "the 10-sample check must miss this ball for the test to mean anything"
+    );
     let report = world.prove_edge(&a, &b, &mut EdgeScratch::default());
     match report.verdict {
         EdgeVerdict::Collides { s, .. } => assert!((s - 0.05).abs() < 0.05, "found at s = {s}"),
@@ -118,7 +154,12 @@ fn proven_free_edges_hold_under_a_dense_check() {
         let b: Vec<f64> = a.iter().map(|x| x + rng.random_range(-0.4..0.4)).collect();
         if world.prove_edge(&a, &b, &mut scratch).is_free() {
             free += 1;
-            let d = dense_min_distance(&scene.robot, &scene.obstacles, &scene.ignored_obstacles(), &[a, b]);
+            let d = dense_min_distance(
+                &scene.robot,
+                &scene.obstacles,
+                &scene.ignored_obstacles(),
+                &[a, b],
+            );
             assert!(d >= scene.clearance - 5e-5, "proven edge has distance {d}");
         }
     }
@@ -131,23 +172,30 @@ fn same_seed_same_result_bit_for_bit() {
     for algorithm in Algorithm::ALL {
         let mut s = scene.clone();
         s.planner.algorithm = algorithm;
-        let a = s.plan().ok().expect("solves");
-        let b = s.plan().ok().expect("solves");
+        let a = s.plan().expect("solves");
+        let b = s.plan().expect("solves");
         assert_eq!(a.path, b.path);
         assert_eq!(a.shortened, b.shortened);
         assert_eq!(a.search.log, b.search.log);
         s.planner.seed += 1;
-        let c = s.plan().ok().expect("solves");
-        assert_ne!(a.search.log.samples, c.search.log.samples, "{algorithm}: another seed samples differently");
+        let c = s.plan().expect("solves");
+        assert_ne!(
+            a.search.log.samples, c.search.log.samples,
+            "{algorithm}: another seed samples differently"
+        );
     }
 }
 
 #[test]
 fn the_seed_rrt_parameters_have_their_documented_effect() {
     let scene = builtin_scene("seed").unwrap();
-    let planned = scene.plan().ok().expect("the seed RRT solves the seed scene");
+    let planned = scene.plan().expect("the seed RRT solves the seed scene");
     let config = &scene.planner;
-    assert!(planned.search.stats.iterations < config.max_iterations / 2, "took {} iterations", planned.search.stats.iterations);
+    assert!(
+        planned.search.stats.iterations < config.max_iterations / 2,
+        "took {} iterations",
+        planned.search.stats.iterations
+    );
     let log = &planned.search.log;
     let goal = &planned.goal;
     let u_goal: Vec<f64> = {
@@ -159,9 +207,17 @@ fn the_seed_rrt_parameters_have_their_documented_effect() {
     // and its component along u_goal in step·[Kp−1, Kp+1] too.
     for node in 1..log.node_count() - 1 {
         let parent = log.first_parent[node] as usize;
-        let delta: Vec<f64> = log.node(node).iter().zip(log.node(parent)).map(|(a, b)| a - b).collect();
+        let delta: Vec<f64> = log
+            .node(node)
+            .iter()
+            .zip(log.node(parent))
+            .map(|(a, b)| a - b)
+            .collect();
         let len = delta.iter().map(|x| x * x).sum::<f64>().sqrt();
-        assert!(len >= config.step * (config.kp - 1.0) - 1e-12 && len <= config.step * (config.kp + 1.0) + 1e-12);
+        assert!(
+            len >= config.step * (config.kp - 1.0) - 1e-12
+                && len <= config.step * (config.kp + 1.0) + 1e-12
+        );
         let along: f64 = delta.iter().zip(&u_goal).map(|(a, b)| a * b).sum();
         assert!(along >= config.step * (config.kp - 1.0) - 1e-12);
     }
@@ -169,15 +225,28 @@ fn the_seed_rrt_parameters_have_their_documented_effect() {
     let goal_node = log.node_count() - 1;
     let new = log.first_parent[goal_node] as usize;
     let near = log.first_parent[new] as usize;
-    for ((q, g), t) in log.node(near).iter().zip(goal).zip(config.goal_tolerance(6)) {
+    for ((q, g), t) in log
+        .node(near)
+        .iter()
+        .zip(goal)
+        .zip(config.goal_tolerance(6))
+    {
         assert!((g - q).abs() < t);
     }
     // A tiny budget fails with the seed's report of the nearest node.
     let mut short = scene.clone();
     short.planner.max_iterations = 20;
     match short.plan() {
-        Err((PlanFailure::Search(Failure::Exhausted { iterations, .. }), _)) => assert_eq!(iterations, 20),
-        other => panic!("expected exhaustion, got {:?}", other.map(|p| p.search.stats)),
+        Err(PlanError {
+            failure: PlanFailure::Search(Failure::Exhausted { iterations, .. }),
+            ..
+        }) => {
+            assert_eq!(iterations, 20)
+        }
+        other => panic!(
+            "expected exhaustion, got {:?}",
+            other.map(|p| p.search.stats)
+        ),
     }
     // Kp = 0 removes the goal steering: the same budget gets nowhere near.
     let mut unsteered = scene.clone();
@@ -192,10 +261,14 @@ fn the_event_log_replays_every_iteration() {
         let mut scene = builtin_scene("seed").unwrap();
         scene.planner.algorithm = algorithm;
         scene.planner.max_iterations = 3000;
-        let planned = scene.plan().ok().expect("solves");
+        let planned = scene.plan().expect("solves");
         let log = &planned.search.log;
         assert_eq!(log.iterations() as u64, planned.search.stats.iterations);
-        assert!(log.bytes_per_iteration() <= 64.0, "{algorithm}: {} bytes", log.bytes_per_iteration());
+        assert!(
+            log.bytes_per_iteration() <= 64.0,
+            "{algorithm}: {} bytes",
+            log.bytes_per_iteration()
+        );
         let mut previous = 0;
         for k in 0..log.iterations() {
             let snapshot = log.snapshot(k);
@@ -204,7 +277,10 @@ fn the_event_log_replays_every_iteration() {
             assert!(snapshot.node_count >= previous);
             previous = snapshot.node_count;
             for (i, p) in snapshot.parents.iter().enumerate() {
-                assert!(*p == armviz::plan::NO_NODE || (*p as usize) < snapshot.node_count, "parent of {i}");
+                assert!(
+                    *p == armviz::plan::NO_NODE || (*p as usize) < snapshot.node_count,
+                    "parent of {i}"
+                );
             }
             match event.outcome {
                 Outcome::Blocked => {
@@ -212,7 +288,9 @@ fn the_event_log_replays_every_iteration() {
                     assert!((event.obstacle as usize) < scene.obstacles.len());
                     assert!(log.blocked_target(k).is_some());
                 }
-                Outcome::Added | Outcome::Reached => assert!((event.near as usize) < snapshot.node_count),
+                Outcome::Added | Outcome::Reached => {
+                    assert!((event.near as usize) < snapshot.node_count)
+                }
                 _ => {}
             }
         }
@@ -243,11 +321,14 @@ fn a_start_in_collision_is_reported_with_the_pair() {
         radius: 0.02,
     });
     let added = scene.obstacles.len() - 1;
-    let (failure, _) = scene.plan().err().expect("cannot plan");
+    let failure = scene.plan().expect_err("cannot plan").failure;
     let text = failure.describe(&scene);
     assert!(text.starts_with("start collides: cylinder "), "{text}");
     assert!(
-        text.contains("(link ") && text.contains(&format!("with obstacle {added}: 0.000 m < clearance 0.010 m")),
+        text.contains("(link ")
+            && text.contains(&format!(
+                "with obstacle {added}: 0.000 m < clearance 0.010 m"
+            )),
         "{text}"
     );
 }
@@ -259,16 +340,19 @@ fn an_unreachable_target_names_the_reason() {
         panic!("the seed scene touches a ball")
     };
     scene.obstacles[k].center = [3.0, 0.0, 0.5];
-    let (failure, _) = scene.plan().err().expect("cannot plan");
+    let failure = scene.plan().expect_err("cannot plan").failure;
     let text = failure.describe(&scene);
-    assert!(text.contains(&format!("target obstacle {k}")) && text.contains("unreachable"), "{text}");
+    assert!(
+        text.contains(&format!("target obstacle {k}")) && text.contains("unreachable"),
+        "{text}"
+    );
 }
 
 #[test]
 fn shortcutting_never_lengthens_and_keeps_the_ends() {
     let scene = builtin_scene("seed").unwrap();
     let world = scene.collision_world();
-    let planned = scene.plan().ok().unwrap();
+    let planned = scene.plan().unwrap();
     let mut prover = Prover::new(&world);
     for seed in 0..5 {
         let mut sampler = Sampler::new(seed, scene.robot.limits());
@@ -295,12 +379,25 @@ fn the_kd_tree_agrees_with_a_linear_scan() {
             let probe: Vec<f64> = (0..6).map(|_| rng.random_range(-3.0..3.0)).collect();
             assert_eq!(index.nearest(&probe), index.nearest_linear(&probe));
             let r = 2.5;
-            let within: Vec<u32> = index.within(&probe, r).into_iter().map(|(id, _)| id).collect();
-            let brute: Vec<u32> = (0..=i).filter(|&id| distance(&points[id as usize], &probe) <= r).collect();
+            let within: Vec<u32> = index
+                .within(&probe, r)
+                .into_iter()
+                .map(|(id, _)| id)
+                .collect();
+            let brute: Vec<u32> = (0..=i)
+                .filter(|&id| distance(&points[id as usize], &probe) <= r)
+                .collect();
             assert_eq!(within, brute);
-            let mut by_distance: Vec<(f64, u32)> = brute.iter().map(|&id| (distance(&points[id as usize], &probe).powi(2), id)).collect();
+            let mut by_distance: Vec<(f64, u32)> = brute
+                .iter()
+                .map(|&id| (distance(&points[id as usize], &probe).powi(2), id))
+                .collect();
             by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            let k_nearest: Vec<u32> = index.nearest_k(&probe, 7, r).into_iter().map(|(id, _)| id).collect();
+            let k_nearest: Vec<u32> = index
+                .nearest_k(&probe, 7, r)
+                .into_iter()
+                .map(|(id, _)| id)
+                .collect();
             let expected: Vec<u32> = by_distance.iter().take(7).map(|(_, id)| *id).collect();
             assert_eq!(k_nearest, expected);
         }
@@ -310,7 +407,15 @@ fn the_kd_tree_agrees_with_a_linear_scan() {
 #[test]
 fn planners_refuse_endpoints_in_collision_or_outside_limits() {
     let robot = builtin_robot();
-    let world = CollisionWorld::new(robot, balls(&[Ball { center: [0.0, 0.0, 0.62], radius: 0.05 }]), &[], 0.01);
+    let world = CollisionWorld::new(
+        robot,
+        balls(&[Ball {
+            center: [0.0, 0.0, 0.62],
+            radius: 0.05,
+        }]),
+        &[],
+        0.01,
+    );
     let config = PlannerConfig::default();
     let result = search(&world, &[0.0; 6], &[0.1; 6], &config);
     assert!(matches!(result.path, Err(Failure::StartCollides(..))));

@@ -38,16 +38,25 @@ fn frame_of(scene: &Scene, q: &[f64]) -> Frame {
 }
 
 fn reference_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots").join(format!("{name}.png"))
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/snapshots")
+        .join(format!("{name}.png"))
 }
 
 /// Differing pixels between `image` and the reference `name`.
 fn differing_pixels(image: &RgbaImage, name: &str) -> u64 {
     let path = reference_path(name);
     let reference = image::open(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (run with ARMVIZ_UPDATE_SNAPSHOTS=1 to create it)", path.display()))
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (run with ARMVIZ_UPDATE_SNAPSHOTS=1 to create it)",
+                path.display()
+            )
+        })
         .to_rgba8();
-    diff_images(&reference, image, CHANNEL_THRESHOLD).expect("same size").differing
+    diff_images(&reference, image, CHANNEL_THRESHOLD)
+        .expect("same size")
+        .differing
 }
 
 fn assert_snapshot(image: &RgbaImage, name: &str) {
@@ -57,13 +66,26 @@ fn assert_snapshot(image: &RgbaImage, name: &str) {
         return;
     }
     let reference = image::open(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (run with ARMVIZ_UPDATE_SNAPSHOTS=1 to create it)", path.display()))
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (run with ARMVIZ_UPDATE_SNAPSHOTS=1 to create it)",
+                path.display()
+            )
+        })
         .to_rgba8();
     let report = diff_images(&reference, image, CHANNEL_THRESHOLD).expect("same size");
     if report.differing > MAX_DIFFERING {
-        image.save(path.with_extension("new.png")).expect("writes the new image");
-        report.image.save(path.with_extension("diff.png")).expect("writes the diff");
-        panic!("{name}: {} pixels differ (> {MAX_DIFFERING}); see {name}.diff.png", report.differing);
+        image
+            .save(path.with_extension("new.png"))
+            .expect("writes the new image");
+        report
+            .image
+            .save(path.with_extension("diff.png"))
+            .expect("writes the diff");
+        panic!(
+            "{name}: {} pixels differ (> {MAX_DIFFERING}); see {name}.diff.png",
+            report.differing
+        );
     }
 }
 
@@ -76,7 +98,7 @@ fn the_seed_scene_matches_its_snapshot() {
 #[test]
 fn the_planned_seed_scene_with_tree_path_and_trail_matches_its_snapshot() {
     let scene = builtin_scene("seed").unwrap();
-    let planned = scene.plan().ok().expect("solves");
+    let planned = scene.plan().expect("solves");
     let world = scene.collision_world();
     let geometry = TreeGeometry::new(&scene.robot, &planned.search.log);
     let frame = build_frame(&SceneView {
@@ -109,17 +131,26 @@ fn the_comparison_fails_when_an_obstacle_moves_a_link_is_missing_or_a_joint_turn
     let mut moved = scene.clone();
     moved.obstacles[0].center[2] += 0.05;
     let d = differing_pixels(&render(&frame_of(&moved, &moved.start)), "seed_start");
-    assert!(d > MAX_DIFFERING, "moving obstacle 0 by 5 cm changed only {d} pixels");
+    assert!(
+        d > MAX_DIFFERING,
+        "moving obstacle 0 by 5 cm changed only {d} pixels"
+    );
 
     let mut missing = scene.clone();
     missing.robot.cylinders.remove(4);
     let d = differing_pixels(&render(&frame_of(&missing, &missing.start)), "seed_start");
-    assert!(d > MAX_DIFFERING, "removing the forearm changed only {d} pixels");
+    assert!(
+        d > MAX_DIFFERING,
+        "removing the forearm changed only {d} pixels"
+    );
 
     let mut turned = scene.start.clone();
     turned[1] += 0.1;
     let d = differing_pixels(&render(&frame_of(&scene, &turned)), "seed_start");
-    assert!(d > MAX_DIFFERING, "turning joint 2 by 0.1 rad changed only {d} pixels");
+    assert!(
+        d > MAX_DIFFERING,
+        "turning joint 2 by 0.1 rad changed only {d} pixels"
+    );
 }
 
 #[test]
@@ -152,7 +183,7 @@ fn the_frame_places_every_cylinder_on_its_fk_frame() {
 #[test]
 fn the_tree_frame_has_one_segment_per_non_root_node() {
     let scene = builtin_scene("seed").unwrap();
-    let planned = scene.plan().ok().expect("solves");
+    let planned = scene.plan().expect("solves");
     let log = &planned.search.log;
     let world = scene.collision_world();
     let geometry = TreeGeometry::new(&scene.robot, log);

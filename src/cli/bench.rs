@@ -74,7 +74,12 @@ fn run_query(scene: &Scene, goal: &[f64], algorithm: Algorithm, seed: u64) -> Qu
     }
 }
 
-pub fn bench(scenes: &[PathBuf], planners: Option<&str>, queries: usize, json: bool) -> Result<(), CliError> {
+pub fn bench(
+    scenes: &[PathBuf],
+    planners: Option<&str>,
+    queries: usize,
+    json: bool,
+) -> Result<(), CliError> {
     let loaded: Vec<Scene> = if scenes.is_empty() {
         BUILTIN_SCENES
             .iter()
@@ -90,7 +95,11 @@ pub fn bench(scenes: &[PathBuf], planners: Option<&str>, queries: usize, json: b
         None => Algorithm::ALL.to_vec(),
         Some(list) => list
             .split(',')
-            .map(|p| p.trim().parse().map_err(|e| CliError::input(format!("--planners: {e}"))))
+            .map(|p| {
+                p.trim()
+                    .parse()
+                    .map_err(|e| CliError::input(format!("--planners: {e}")))
+            })
             .collect::<Result<_, _>>()?,
     };
     if queries == 0 {
@@ -127,7 +136,10 @@ pub fn bench(scenes: &[PathBuf], planners: Option<&str>, queries: usize, json: b
                 median_nodes: percentile(&mut column(&|q| q.nodes as f64, false), 0.5),
                 median_checks: percentile(&mut column(&|q| q.checks as f64, false), 0.5),
                 median_path_length: percentile(&mut column(&|q| q.path_length, true), 0.5),
-                median_shortened_length: percentile(&mut column(&|q| q.shortened_length, true), 0.5),
+                median_shortened_length: percentile(
+                    &mut column(&|q| q.shortened_length, true),
+                    0.5,
+                ),
                 checks_per_second: total_checks as f64 / (total_ms / 1e3),
                 us_per_edge: total_ms * 1e3 / total_edges.max(1) as f64,
             });
@@ -135,13 +147,26 @@ pub fn bench(scenes: &[PathBuf], planners: Option<&str>, queries: usize, json: b
     }
     if json {
         for row in &rows {
-            println!("{}", serde_json::to_string(row).map_err(|e| CliError::job(e.to_string()))?);
+            println!(
+                "{}",
+                serde_json::to_string(row).map_err(|e| CliError::job(e.to_string()))?
+            );
         }
         return Ok(());
     }
     println!(
         "{:<10} {:<12} {:>7} {:>10} {:>10} {:>8} {:>9} {:>8} {:>8} {:>10} {:>8}",
-        "scene", "planner", "success", "median ms", "p90 ms", "nodes", "checks", "path", "short", "checks/s", "µs/edge"
+        "scene",
+        "planner",
+        "success",
+        "median ms",
+        "p90 ms",
+        "nodes",
+        "checks",
+        "path",
+        "short",
+        "checks/s",
+        "µs/edge"
     );
     for r in &rows {
         println!(

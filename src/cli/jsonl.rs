@@ -30,13 +30,15 @@ where
     let write_error = |e: std::io::Error| CliError::job(format!("stdout: {e}"));
     for (index, line) in stdin.lock().lines().enumerate() {
         let number = index + 1;
-        let line = line.map_err(|e| CliError::input(format!("stdin:{number}: cannot read: {e}")))?;
+        let line =
+            line.map_err(|e| CliError::input(format!("stdin:{number}: cannot read: {e}")))?;
         if line.trim().is_empty() {
             continue;
         }
         let request: In = serde_json::from_str(&line)
             .map_err(|e| CliError::input(format!("stdin:{number}: {e}")))?;
-        let outcome = handle(request).map_err(|e| CliError::input(format!("stdin:{number}: {e}")))?;
+        let outcome =
+            handle(request).map_err(|e| CliError::input(format!("stdin:{number}: {e}")))?;
         let value = match outcome {
             LineOutcome::Output(v) => v,
             LineOutcome::Failed(v, reason) => {
@@ -45,12 +47,15 @@ where
                 v
             }
         };
-        serde_json::to_writer(&mut out, &value).map_err(|e| CliError::job(format!("stdout: {e}")))?;
+        serde_json::to_writer(&mut out, &value)
+            .map_err(|e| CliError::job(format!("stdout: {e}")))?;
         out.write_all(b"\n").map_err(write_error)?;
     }
     out.flush().map_err(write_error)?;
     if failures > 0 {
-        return Err(CliError::job(format!("{failures} line(s) could not be answered")));
+        return Err(CliError::job(format!(
+            "{failures} line(s) could not be answered"
+        )));
     }
     Ok(())
 }
@@ -58,7 +63,10 @@ where
 /// Checks a joint vector's length and finiteness.
 pub fn joint_vector(q: &[f64], dof: usize, key: &str) -> Result<(), String> {
     if q.len() != dof {
-        return Err(format!("{key} has {} values, the robot has {dof} joints", q.len()));
+        return Err(format!(
+            "{key} has {} values, the robot has {dof} joints",
+            q.len()
+        ));
     }
     if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(format!("{key}[{j}] = {v} is not a finite number"));

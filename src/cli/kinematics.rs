@@ -41,7 +41,9 @@ pub fn fk(scene: &Scene) -> Result<(), CliError> {
         let jac = robot.jacobian_from_frames(&frames);
         Ok(LineOutcome::Output(FkAnswer {
             frames: frames.iter().map(row_major).collect(),
-            jacobian: (0..6).map(|r| jac.row(r).iter().copied().collect()).collect(),
+            jacobian: (0..6)
+                .map(|r| jac.row(r).iter().copied().collect())
+                .collect(),
             q: req.q,
         }))
     })
@@ -93,7 +95,10 @@ pub fn ik(scene: &Scene) -> Result<(), CliError> {
         let solutions = solve_ik(robot, &target, &near);
         let answer = IkAnswer { solutions };
         Ok(if answer.solutions.is_empty() {
-            LineOutcome::Failed(answer, "pose unreachable: no IK solution within the joint limits".into())
+            LineOutcome::Failed(
+                answer,
+                "pose unreachable: no IK solution within the joint limits".into(),
+            )
         } else {
             LineOutcome::Output(answer)
         })

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use super::CliError;
 use crate::plan::{Algorithm, path_length};
-use crate::scene::{Planned, Scene};
+use crate::scene::{PlanError, Planned, Scene};
 use crate::traj::Sample;
 
 #[derive(Serialize)]
@@ -113,12 +113,13 @@ fn to_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, Cl
             seed: scene.planner.seed,
         },
     };
-    serde_json::to_string_pretty(&json).map_err(|e| CliError::job(format!("cannot encode the plan: {e}")))
+    serde_json::to_string_pretty(&json)
+        .map_err(|e| CliError::job(format!("cannot encode the plan: {e}")))
 }
 
 pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
     let scene = load_with_overrides(args)?;
-    let planned = scene.plan().map_err(|(failure, _)| CliError {
+    let planned = scene.plan().map_err(|PlanError { failure, .. }| CliError {
         code: failure.exit_code(),
         message: format!("{}: {}", args.scene.display(), failure.describe(&scene)),
     })?;

@@ -5,9 +5,11 @@ use std::path::PathBuf;
 use glam::Vec3;
 
 use super::CliError;
-use crate::render::scene_view::{SceneView, TreeGeometry, TreeStep, build_frame, default_camera, tool_point};
+use crate::render::scene_view::{
+    SceneView, TreeGeometry, TreeStep, build_frame, default_camera, tool_point,
+};
 use crate::render::{Headless, OrbitCamera};
-use crate::scene::Scene;
+use crate::scene::{PlanError, Scene};
 
 /// Options of `armviz snapshot`.
 pub struct SnapshotArgs {
@@ -21,13 +23,24 @@ pub struct SnapshotArgs {
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
-    let bad = || CliError::input(format!("--size `{text}`: expected WIDTHxHEIGHT, e.g. 640x480"));
+    let bad = || {
+        CliError::input(format!(
+            "--size `{text}`: expected WIDTHxHEIGHT, e.g. 640x480"
+        ))
+    };
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok((w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?))
+    Ok((
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    ))
 }
 
 fn parse_camera(text: &str) -> Result<OrbitCamera, CliError> {
-    let bad = || CliError::input(format!("--camera `{text}`: expected AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M"));
+    let bad = || {
+        CliError::input(format!(
+            "--camera `{text}`: expected AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M"
+        ))
+    };
     let parts: Vec<f32> = text
         .split(',')
         .map(|p| p.trim().parse::<f32>())
@@ -57,16 +70,20 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     if let Some(t) = args.time
         && !(t.is_finite() && t >= 0.0)
     {
-        return Err(CliError::input(format!("--time {t}: must be a finite time >= 0 s")));
+        return Err(CliError::input(format!(
+            "--time {t}: must be a finite time >= 0 s"
+        )));
     }
     let wants_plan = args.plan || args.time.is_some() || args.tree_step.is_some();
     let world = scene.collision_world();
     let mut q = scene.start.clone();
     let planned = if wants_plan {
-        let planned = scene.plan().map_err(|(f, _)| CliError {
-            code: f.exit_code(),
-            message: format!("{}: {}", args.scene.display(), f.describe(&scene)),
-        })?;
+        let planned = scene
+            .plan()
+            .map_err(|PlanError { failure: f, .. }| CliError {
+                code: f.exit_code(),
+                message: format!("{}: {}", args.scene.display(), f.describe(&scene)),
+            })?;
         if let Some(t) = args.time {
             q = planned.smoothed.trajectory.eval(t).q;
         }
@@ -74,12 +91,19 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     } else {
         None
     };
-    let geometry = planned.as_ref().map(|p| TreeGeometry::new(&scene.robot, &p.search.log));
+    let geometry = planned
+        .as_ref()
+        .map(|p| TreeGeometry::new(&scene.robot, &p.search.log));
     let trail: Option<Vec<Vec3>> = planned.as_ref().map(|p| {
         let traj = &p.smoothed.trajectory;
         let steps = 200;
         (0..=steps)
-            .map(|i| tool_point(&scene.robot, &traj.eval(traj.duration() * i as f64 / steps as f64).q))
+            .map(|i| {
+                tool_point(
+                    &scene.robot,
+                    &traj.eval(traj.duration() * i as f64 / steps as f64).q,
+                )
+            })
             .collect()
     });
     let tree = match (&planned, &geometry) {
@@ -108,7 +132,11 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
         camera,
         tree,
         path: planned.as_ref().map(|p| p.smoothed.waypoints.as_slice()),
-        trail: if args.tree_step.is_some() { None } else { trail.as_deref() },
+        trail: if args.tree_step.is_some() {
+            None
+        } else {
+            trail.as_deref()
+        },
         selected_obstacle: None,
     });
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("snapshot: {e}")))?;
@@ -118,6 +146,12 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     image
         .save(&args.out)
         .map_err(|e| CliError::job(format!("{}: cannot write: {e}", args.out.display())))?;
-    eprintln!("armviz: {} ({}x{}) on {}", args.out.display(), width, height, headless.adapter_summary());
+    eprintln!(
+        "armviz: {} ({}x{}) on {}",
+        args.out.display(),
+        width,
+        height,
+        headless.adapter_summary()
+    );
     Ok(())
 }

@@ -71,7 +71,9 @@ struct CartesianAnswer {
 
 fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, String> {
     match v {
-        Some(x) if !(x.is_finite() && x > 0.0) => Err(format!("{name} = {x} must be a finite number > 0")),
+        Some(x) if !(x.is_finite() && x > 0.0) => {
+            Err(format!("{name} = {x} must be a finite number > 0"))
+        }
         other => Ok(other),
     }
 }
@@ -80,13 +82,16 @@ pub fn traj(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError
     let name = request_path.display().to_string();
     let text = std::fs::read_to_string(request_path)
         .map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
-    let request: TrajRequest = serde_json::from_str(&text)
-        .map_err(|e| CliError::input(format!("{name}: {e}")))?;
+    let request: TrajRequest =
+        serde_json::from_str(&text).map_err(|e| CliError::input(format!("{name}: {e}")))?;
     let bad = |e: String| CliError::input(format!("{name}: {e}"));
     let v_max = positive("v_max", request.v_max).map_err(bad)?;
     let a_max = positive("a_max", request.a_max).map_err(bad)?;
     if !(request.dt.is_finite() && request.dt > 0.0) {
-        return Err(bad(format!("dt = {} must be a finite number > 0", request.dt)));
+        return Err(bad(format!(
+            "dt = {} must be a finite number > 0",
+            request.dt
+        )));
     }
     let text = match (&request.waypoints, &request.poses) {
         (Some(_), Some(_)) | (None, None) => {
@@ -127,7 +132,11 @@ fn joint_space(
         None => match (v_max, a_max) {
             (Some(v), Some(a)) => allocate_durations(waypoints, &vec![v; dof], &vec![a; dof], 1e-3)
                 .map_err(|e| bad(e.to_string()))?,
-            _ => return Err(bad("give `durations`, or `v_max` and `a_max` to allocate them".into())),
+            _ => {
+                return Err(bad(
+                    "give `durations`, or `v_max` and `a_max` to allocate them".into(),
+                ));
+            }
         },
     };
     let built = if method == Method::MinSnap {
@@ -136,7 +145,15 @@ fn joint_space(
             velocity: v_max.map(|v| vec![v; dof]),
             acceleration: a_max.map(|a| vec![a; dof]),
         };
-        min_snap(waypoints, &durations, &ends, &MinSnapOptions { limits, ..MinSnapOptions::default() })
+        min_snap(
+            waypoints,
+            &durations,
+            &ends,
+            &MinSnapOptions {
+                limits,
+                ..MinSnapOptions::default()
+            },
+        )
     } else {
         if request.position_limits.is_some() {
             return Err(bad("position_limits are enforced by min-snap only".into()));
@@ -146,11 +163,15 @@ fn joint_space(
     let trajectory = built.map_err(|e| classify(e, name))?;
     let trajectory = match (method, v_max, a_max) {
         (Method::MinSnap, _, _) | (_, None, _) | (_, _, None) => trajectory,
-        (_, Some(v), Some(a)) => time_scale(&trajectory, &vec![v; dof], &vec![a; dof])
-            .map_err(|e| classify(e, name))?
-            .0,
+        (_, Some(v), Some(a)) => {
+            time_scale(&trajectory, &vec![v; dof], &vec![a; dof])
+                .map_err(|e| classify(e, name))?
+                .0
+        }
     };
-    let samples = trajectory.sample(request.dt).map_err(|e| classify(e, name))?;
+    let samples = trajectory
+        .sample(request.dt)
+        .map_err(|e| classify(e, name))?;
     serde_json::to_string(&TrajAnswer {
         durations: trajectory.durations().to_vec(),
         samples,
@@ -163,9 +184,11 @@ fn classify(error: crate::traj::TrajError, name: &str) -> CliError {
     use crate::traj::TrajError::*;
     let message = format!("{name}: {error}");
     match error {
-        Infeasible { .. } | Unreachable { .. } | JointJump { .. } | Solver { .. } | Numerical(_) => {
-            CliError::job(message)
-        }
+        Infeasible { .. }
+        | Unreachable { .. }
+        | JointJump { .. }
+        | Solver { .. }
+        | Numerical(_) => CliError::job(message),
         _ => CliError::input(message),
     }
 }
@@ -181,7 +204,8 @@ fn cartesian(
     let robot = &scene.robot;
     let mut isometries = Vec::with_capacity(poses.len());
     for (i, p) in poses.iter().enumerate() {
-        let rotation = rotation_from_rows(&p.rotation).map_err(|e| bad(format!("poses[{i}]: {e}")))?;
+        let rotation =
+            rotation_from_rows(&p.rotation).map_err(|e| bad(format!("poses[{i}]: {e}")))?;
         if p.position.iter().any(|v| !v.is_finite()) {
             return Err(bad(format!("poses[{i}].position is not finite")));
         }
@@ -194,17 +218,25 @@ fn cartesian(
         return Err(bad("`poses` needs at least 2 poses".into()));
     }
     let ik = |pose: &Isometry3<f64>, near: &[f64]| -> Option<Vec<f64>> {
-        let target = IsometryMatrix3::from_parts(pose.translation, pose.rotation.to_rotation_matrix());
+        let target =
+            IsometryMatrix3::from_parts(pose.translation, pose.rotation.to_rotation_matrix());
         solve_ik(robot, &target, near).into_iter().next()
     };
     // More than 0.5 rad on any joint between two samples is a branch switch or a singularity.
     let accept = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.5);
-    let first = ik(&isometries[0], &scene.start)
-        .ok_or_else(|| CliError::job(format!("{name}: poses[0] is unreachable: no IK solution within the joint limits")))?;
+    let first = ik(&isometries[0], &scene.start).ok_or_else(|| {
+        CliError::job(format!(
+            "{name}: poses[0] is unreachable: no IK solution within the joint limits"
+        ))
+    })?;
     let samples = if isometries.len() == 2 && request.durations.is_none() {
         let options = MoveLOptions {
-            linear_speed: positive("linear_speed", request.linear_speed).map_err(bad)?.unwrap_or(0.25),
-            angular_speed: positive("angular_speed", request.angular_speed).map_err(bad)?.unwrap_or(1.0),
+            linear_speed: positive("linear_speed", request.linear_speed)
+                .map_err(bad)?
+                .unwrap_or(0.25),
+            angular_speed: positive("angular_speed", request.angular_speed)
+                .map_err(bad)?
+                .unwrap_or(1.0),
             time_law: TimeLaw::MinJerk,
             dt: request.dt,
         };

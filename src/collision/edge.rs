@@ -28,9 +28,14 @@ const MAX_CHECKS: u32 = 1 << 16;
 pub enum EdgeVerdict {
     Free,
     /// A configuration at edge parameter `s` is closer than the clearance.
-    Collides { s: f64, pair: PairDistance },
+    Collides {
+        s: f64,
+        pair: PairDistance,
+    },
     /// Neither proven free nor a collision found within the budget (a grazing contact).
-    Unproven { s: f64 },
+    Unproven {
+        s: f64,
+    },
 }
 
 /// The verdict and how many configuration checks it took.

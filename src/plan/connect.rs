@@ -15,17 +15,28 @@ fn steer(from: &[f64], to: &[f64], range: f64) -> (Vec<f64>, bool) {
         return (to.to_vec(), true);
     }
     let t = range / d;
-    (from.iter().zip(to).map(|(a, b)| a + t * (b - a)).collect(), false)
+    (
+        from.iter().zip(to).map(|(a, b)| a + t * (b - a)).collect(),
+        false,
+    )
 }
 
-pub fn rrt_connect(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &PlannerConfig) -> SearchResult {
+pub fn rrt_connect(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    config: &PlannerConfig,
+) -> SearchResult {
     let robot = world.robot();
     let dof = robot.dof();
     let mut log = EventLog::new(dof);
     let mut prover = Prover::new(world);
     let mut sampler = Sampler::new(config.seed, robot.limits());
     let mut trees = [NearestIndex::new(dof), NearestIndex::new(dof)];
-    let roots = [log.add_node(start, NO_NODE, 0), log.add_node(goal, NO_NODE, 1)];
+    let roots = [
+        log.add_node(start, NO_NODE, 0),
+        log.add_node(goal, NO_NODE, 1),
+    ];
     trees[0].insert(start, roots[0]);
     trees[1].insert(goal, roots[1]);
     let mut sample = Vec::with_capacity(dof);

@@ -169,6 +169,9 @@ impl EventLog {
 
     /// Nodes that exist before the first iteration (the roots).
     fn roots(&self) -> usize {
-        self.first_parent.iter().take_while(|p| **p == NO_NODE).count()
+        self.first_parent
+            .iter()
+            .take_while(|p| **p == NO_NODE)
+            .count()
     }
 }

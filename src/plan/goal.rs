@@ -17,11 +17,18 @@ pub enum GoalSpec {
 pub enum GoalError {
     Unreachable,
     /// Every IK solution collides; the first one's worst pair.
-    AllSolutionsCollide { solutions: usize, failure: Failure },
+    AllSolutionsCollide {
+        solutions: usize,
+        failure: Failure,
+    },
 }
 
 /// The goal configuration: the given joints, or the collision-free IK solution nearest `start`.
-pub fn resolve_goal(world: &CollisionWorld, start: &[f64], spec: &GoalSpec) -> Result<Vec<f64>, GoalError> {
+pub fn resolve_goal(
+    world: &CollisionWorld,
+    start: &[f64],
+    spec: &GoalSpec,
+) -> Result<Vec<f64>, GoalError> {
     match spec {
         GoalSpec::Joints(q) => Ok(q.clone()),
         GoalSpec::Pose(pose) => {
@@ -35,7 +42,8 @@ pub fn resolve_goal(world: &CollisionWorld, start: &[f64], spec: &GoalSpec) -> R
                 match report.colliding.first() {
                     None => return Ok(q.clone()),
                     Some(pair) => {
-                        first_failure.get_or_insert(Failure::GoalCollides(*pair, world.clearance()));
+                        first_failure
+                            .get_or_insert(Failure::GoalCollides(*pair, world.clearance()));
                     }
                 }
             }

@@ -46,7 +46,12 @@ fn check_endpoints(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Resul
 }
 
 /// Runs the configured planner from `start` to `goal`.
-pub fn search(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &PlannerConfig) -> SearchResult {
+pub fn search(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    config: &PlannerConfig,
+) -> SearchResult {
     if let Err(failure) = check_endpoints(world, start, goal) {
         return SearchResult {
             path: Err(failure),

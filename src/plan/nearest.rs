@@ -81,13 +81,19 @@ impl NearestIndex {
         let mut slots = slots.clone();
         let (dim, spread) = (0..self.dof)
             .map(|d| {
-                let (lo, hi) = slots.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &s| {
-                    let v = self.point(s)[d];
-                    (lo.min(v), hi.max(v))
-                });
+                let (lo, hi) =
+                    slots
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &s| {
+                            let v = self.point(s)[d];
+                            (lo.min(v), hi.max(v))
+                        });
                 (d, hi - lo)
             })
-            .fold((0, -1.0), |best, cur| if cur.1 > best.1 { cur } else { best });
+            .fold(
+                (0, -1.0),
+                |best, cur| if cur.1 > best.1 { cur } else { best },
+            );
         if spread <= 0.0 {
             return; // all points coincide: keep one oversized leaf
         }
@@ -169,10 +175,16 @@ impl NearestIndex {
         let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
         if k > 0 {
             let mut offsets = vec![0.0; self.dof];
-            let r2 = if radius.is_finite() { radius * radius } else { f64::INFINITY };
+            let r2 = if radius.is_finite() {
+                radius * radius
+            } else {
+                f64::INFINITY
+            };
             self.nearest_k_in(0, q, k, r2, 0.0, &mut offsets, &mut best);
         }
-        best.into_iter().map(|(d, s)| (self.items[s as usize], d)).collect()
+        best.into_iter()
+            .map(|(d, s)| (self.items[s as usize], d))
+            .collect()
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -206,7 +218,11 @@ impl NearestIndex {
                 right,
             } => {
                 let gap = q[*dim] - value;
-                let (first, second) = if gap < 0.0 { (*left, *right) } else { (*right, *left) };
+                let (first, second) = if gap < 0.0 {
+                    (*left, *right)
+                } else {
+                    (*right, *left)
+                };
                 self.nearest_k_in(first, q, k, r2, cell_distance, offsets, best);
                 let old = offsets[*dim];
                 let far_distance = cell_distance - old * old + gap * gap;

@@ -54,7 +54,12 @@ pub(super) fn blank_event(near: u32, tree: u8) -> Event {
 }
 
 /// Runs the seed's RRT from `start` to `goal` (both already checked free).
-pub fn seed_rrt(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &PlannerConfig) -> SearchResult {
+pub fn seed_rrt(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    config: &PlannerConfig,
+) -> SearchResult {
     let robot = world.robot();
     let dof = robot.dof();
     let mut log = EventLog::new(dof);
@@ -64,7 +69,13 @@ pub fn seed_rrt(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
     let root = log.add_node(start, NO_NODE, 0);
     index.insert(start, root);
 
-    let goal_direction = unit(&start.iter().zip(goal).map(|(s, g)| g - s).collect::<Vec<_>>());
+    let goal_direction = unit(
+        &start
+            .iter()
+            .zip(goal)
+            .map(|(s, g)| g - s)
+            .collect::<Vec<_>>(),
+    );
     let tolerance = config.goal_tolerance(dof);
     let mut sample = Vec::with_capacity(dof);
     let mut found = None;
@@ -73,7 +84,13 @@ pub fn seed_rrt(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
         sampler.biased(config.effective_goal_bias(), goal, &mut sample);
         let (near, _) = index.nearest(&sample).expect("the tree has its root");
         let q_near = log.node(near as usize).to_vec();
-        let random_direction = unit(&sample.iter().zip(&q_near).map(|(s, n)| s - n).collect::<Vec<_>>());
+        let random_direction = unit(
+            &sample
+                .iter()
+                .zip(&q_near)
+                .map(|(s, n)| s - n)
+                .collect::<Vec<_>>(),
+        );
         let q_new: Vec<f64> = q_near
             .iter()
             .zip(random_direction.iter().zip(&goal_direction))
@@ -126,7 +143,9 @@ pub fn seed_rrt(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
         Some(goal_node) => Ok(branch(&log, &log.first_parent, goal_node)),
         None => {
             let nearest = (0..log.node_count())
-                .min_by(|&a, &b| seed_gap(log.node(a), goal).total_cmp(&seed_gap(log.node(b), goal)))
+                .min_by(|&a, &b| {
+                    seed_gap(log.node(a), goal).total_cmp(&seed_gap(log.node(b), goal))
+                })
                 .unwrap_or(0);
             let q = log.node(nearest).to_vec();
             let gap = super::search::distance(&q, goal);

@@ -145,9 +145,15 @@ impl Failure {
     /// One line for the user; `world` names the link of a cylinder.
     pub fn describe(&self, world: Option<&CollisionWorld>) -> String {
         match self {
-            Failure::StartCollides(pair, c) => format!("start collides: {}", pair_text(pair, world, *c)),
-            Failure::GoalCollides(pair, c) => format!("goal collides: {}", pair_text(pair, world, *c)),
-            Failure::StartOutsideLimits(j) => format!("start: joint {} is outside its limits", j + 1),
+            Failure::StartCollides(pair, c) => {
+                format!("start collides: {}", pair_text(pair, world, *c))
+            }
+            Failure::GoalCollides(pair, c) => {
+                format!("goal collides: {}", pair_text(pair, world, *c))
+            }
+            Failure::StartOutsideLimits(j) => {
+                format!("start: joint {} is outside its limits", j + 1)
+            }
             Failure::GoalOutsideLimits(j) => format!("goal: joint {} is outside its limits", j + 1),
             Failure::Exhausted {
                 iterations,

@@ -34,7 +34,12 @@ fn lerp(a: &[f64], b: &[f64], t: f64) -> Vec<f64> {
 
 /// Greedy shortcuts, then `rounds` random ones between points on two segments, then greedy
 /// again to drop waypoints the random pass made redundant.
-pub fn shorten(prover: &mut Prover, path: &[Vec<f64>], sampler: &mut Sampler, rounds: usize) -> Vec<Vec<f64>> {
+pub fn shorten(
+    prover: &mut Prover,
+    path: &[Vec<f64>],
+    sampler: &mut Sampler,
+    rounds: usize,
+) -> Vec<Vec<f64>> {
     if path.len() < 3 {
         return path.to_vec();
     }

@@ -16,8 +16,12 @@ use crate::collision::CollisionWorld;
 fn unit_ball_volume(d: usize) -> f64 {
     // V_d = π^(d/2) / Γ(d/2 + 1), with Γ by the recurrence on half-integers.
     let half = d as f64 / 2.0;
-    let mut gamma = if d % 2 == 0 { 1.0 } else { PI.sqrt() / 2.0 };
-    let mut x = if d % 2 == 0 { 1.0 } else { 1.5 };
+    let mut gamma = if d.is_multiple_of(2) {
+        1.0
+    } else {
+        PI.sqrt() / 2.0
+    };
+    let mut x = if d.is_multiple_of(2) { 1.0 } else { 1.5 };
     while x < half + 1.0 - 1e-9 {
         gamma *= x;
         x += 1.0;
@@ -31,7 +35,12 @@ fn rewire_radius(gamma: f64, n: usize, d: usize, range: f64) -> f64 {
     (gamma * (n.ln() / n).powf(1.0 / d as f64)).min(range)
 }
 
-pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &PlannerConfig) -> SearchResult {
+pub fn rrt_star(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    config: &PlannerConfig,
+) -> SearchResult {
     let began = Instant::now();
     let robot = world.robot();
     let dof = robot.dof();
@@ -48,7 +57,8 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
     // γ > 2 (1 + 1/d)^(1/d) (μ(X)/ζ_d)^(1/d); the limit box bounds μ(X_free).
     let d = dof as f64;
     let volume: f64 = robot.limits().iter().map(|[lo, hi]| hi - lo).product();
-    let gamma = 2.0 * (1.0 + 1.0 / d).powf(1.0 / d) * (volume / unit_ball_volume(dof)).powf(1.0 / d);
+    let gamma =
+        2.0 * (1.0 + 1.0 / d).powf(1.0 / d) * (volume / unit_ball_volume(dof)).powf(1.0 / d);
 
     let mut goal_node: Option<u32> = None;
     let mut cost_history = Vec::new();
@@ -61,7 +71,12 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
         {
             break;
         }
-        sampler.goal_region(config.effective_goal_bias(), goal, config.range, &mut sample);
+        sampler.goal_region(
+            config.effective_goal_bias(),
+            goal,
+            config.range,
+            &mut sample,
+        );
         let (near, _) = index.nearest(&sample).expect("the tree has its root");
         let q_near = log.node(near as usize).to_vec();
         let dist = distance(&q_near, &sample);
@@ -69,7 +84,11 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
             sample.clone()
         } else {
             let t = config.range / dist;
-            q_near.iter().zip(&sample).map(|(a, b)| a + t * (b - a)).collect()
+            q_near
+                .iter()
+                .zip(&sample)
+                .map(|(a, b)| a + t * (b - a))
+                .collect()
         };
         let mut event = blank_event(near, 0);
         if q_new == q_near {
@@ -131,7 +150,9 @@ pub fn rrt_star(world: &CollisionWorld, start: &[f64], goal: &[f64], config: &Pl
                 continue;
             }
             let through = new_cost + d;
-            if through + 1e-12 < cost[id as usize] && prover.edge(&q_new, log.node(id as usize)).is_free() {
+            if through + 1e-12 < cost[id as usize]
+                && prover.edge(&q_new, log.node(id as usize)).is_free()
+            {
                 let old = parents[id as usize];
                 children[old as usize].retain(|c| *c != id);
                 children[new as usize].push(id);

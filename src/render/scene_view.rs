@@ -30,7 +30,9 @@ pub fn tool_point(robot: &Robot, q: &[f64]) -> Vec3 {
 
 impl TreeGeometry {
     pub fn new(robot: &Robot, log: &EventLog) -> Self {
-        let positions = (0..log.node_count()).map(|i| tool_point(robot, log.node(i))).collect();
+        let positions = (0..log.node_count())
+            .map(|i| tool_point(robot, log.node(i)))
+            .collect();
         let mut iterations = vec![0u32; log.node_count()];
         let mut first = 0usize;
         for (k, event) in log.events.iter().enumerate() {
@@ -40,7 +42,10 @@ impl TreeGeometry {
             }
             first = first.max(end);
         }
-        Self { positions, iterations }
+        Self {
+            positions,
+            iterations,
+        }
     }
 }
 
@@ -106,18 +111,35 @@ pub fn build_frame(view: &SceneView) -> Frame {
             .iter()
             .map(|p| (*p != NO_NODE).then_some(*p as usize))
             .collect();
-        frame.push_tree(&step.geometry.positions[..n], &parents, &step.geometry.iterations[..n]);
+        frame.push_tree(
+            &step.geometry.positions[..n],
+            &parents,
+            &step.geometry.iterations[..n],
+        );
         if step.mark && step.iteration < step.log.iterations() {
             let event = step.log.events[step.iteration];
-            let sample: Vec<f64> = step.log.sample(step.iteration).iter().map(|&v| f64::from(v)).collect();
-            frame.markers.push(Marker::new(tool_point(robot, &sample), 9.0, palette::ACCENT));
+            let sample: Vec<f64> = step
+                .log
+                .sample(step.iteration)
+                .iter()
+                .map(|&v| f64::from(v))
+                .collect();
+            frame.markers.push(Marker::new(
+                tool_point(robot, &sample),
+                9.0,
+                palette::ACCENT,
+            ));
             if let Some(near) = step.geometry.positions.get(event.near as usize) {
                 frame.markers.push(Marker::new(*near, 9.0, palette::START));
             }
             match event.outcome {
                 Outcome::Added | Outcome::Reached => {
                     let new = event.nodes_after as usize - 1;
-                    frame.markers.push(Marker::new(step.geometry.positions[new], 9.0, palette::PATH));
+                    frame.markers.push(Marker::new(
+                        step.geometry.positions[new],
+                        9.0,
+                        palette::PATH,
+                    ));
                     arm_q = step.log.node(new).to_vec();
                 }
                 Outcome::Blocked => {
@@ -136,21 +158,40 @@ pub fn build_frame(view: &SceneView) -> Frame {
     if base.z > 0.12 {
         let top = Vec3::new(base.x as f32, base.y as f32, base.z as f32 - 0.1);
         let foot = Vec3::new(top.x, top.y, 0.0);
-        frame.cylinders.push(CylinderInstance::new(foot, top, 0.1, palette::JOINT));
+        frame
+            .cylinders
+            .push(CylinderInstance::new(foot, top, 0.1, palette::JOINT));
     }
 
     let report = view.world.check(&arm_q);
     let mut scratch = crate::collision::Scratch::default();
-    for (k, c) in view.world.pose_cylinders(&arm_q, &mut scratch).iter().enumerate() {
-        let colliding = marked_cylinder == Some(k) || report.colliding.iter().any(|p| p.cylinder == k);
-        let color = if colliding { palette::COLLISION } else { palette::LINK };
+    for (k, c) in view
+        .world
+        .pose_cylinders(&arm_q, &mut scratch)
+        .iter()
+        .enumerate()
+    {
+        let colliding =
+            marked_cylinder == Some(k) || report.colliding.iter().any(|p| p.cylinder == k);
+        let color = if colliding {
+            palette::COLLISION
+        } else {
+            palette::LINK
+        };
         let p1 = c.base + c.axis * c.length;
-        frame
-            .cylinders
-            .push(CylinderInstance::new(vec3(&c.base), vec3(&p1), c.radius as f32, color));
+        frame.cylinders.push(CylinderInstance::new(
+            vec3(&c.base),
+            vec3(&p1),
+            c.radius as f32,
+            color,
+        ));
     }
     if let Some((a, b)) = report.closest_points {
-        frame.lines.push(super::frame::LineSegment::new(vec3(&a), vec3(&b), palette::ACCENT));
+        frame.lines.push(super::frame::LineSegment::new(
+            vec3(&a),
+            vec3(&b),
+            palette::ACCENT,
+        ));
     }
 
     let target = match view.scene.goal {
@@ -158,9 +199,18 @@ pub fn build_frame(view: &SceneView) -> Frame {
         _ => None,
     };
     for (j, ball) in view.scene.obstacles.iter().enumerate() {
-        let mut color = if Some(j) == target { palette::GOAL } else { palette::OBSTACLE };
+        let mut color = if Some(j) == target {
+            palette::GOAL
+        } else {
+            palette::OBSTACLE
+        };
         if report.colliding.iter().any(|p| p.obstacle == j) {
-            color = [palette::COLLISION[0], palette::COLLISION[1], palette::COLLISION[2], 0.55];
+            color = [
+                palette::COLLISION[0],
+                palette::COLLISION[1],
+                palette::COLLISION[2],
+                0.55,
+            ];
         }
         if view.selected_obstacle == Some(j) {
             color[3] = (color[3] + 0.3).min(0.9);
@@ -178,7 +228,11 @@ pub fn build_frame(view: &SceneView) -> Frame {
         for w in path.windows(2) {
             for i in 0..PATH_SAMPLES_PER_EDGE {
                 let s = i as f64 / PATH_SAMPLES_PER_EDGE as f64;
-                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                let q: Vec<f64> = w[0]
+                    .iter()
+                    .zip(&w[1])
+                    .map(|(a, b)| a + s * (b - a))
+                    .collect();
                 points.push(tool_point(robot, &q));
             }
         }

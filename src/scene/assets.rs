@@ -8,7 +8,14 @@ use crate::robot::Robot;
 const PUMA560: &str = include_str!("../../assets/robots/puma560.toml");
 
 /// Built-in scenes by name, with their TOML text.
-pub const BUILTIN_SCENES: &[(&str, &str)] = &[("seed", include_str!("../../assets/scenes/seed.toml"))];
+pub const BUILTIN_SCENES: &[(&str, &str)] = &[
+    ("seed", include_str!("../../assets/scenes/seed.toml")),
+    ("narrow", include_str!("../../assets/scenes/narrow.toml")),
+    ("cluttered", include_str!("../../assets/scenes/cluttered.toml")),
+    ("behind", include_str!("../../assets/scenes/behind.toml")),
+    ("wrist", include_str!("../../assets/scenes/wrist.toml")),
+    ("shelf", include_str!("../../assets/scenes/shelf.toml")),
+];
 
 /// A file of the embedded `assets/` tree by its path inside it.
 pub(super) fn builtin_file(path: &Path) -> Option<&'static str> {
@@ -28,7 +35,10 @@ pub fn builtin_robot() -> Robot {
 
 /// The TOML text of a built-in scene.
 pub fn builtin_scene_text(name: &str) -> Option<&'static str> {
-    BUILTIN_SCENES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+    BUILTIN_SCENES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
 }
 
 /// A built-in scene, validated.

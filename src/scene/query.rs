@@ -22,6 +22,22 @@ pub enum PlanFailure {
     Trajectory(TrajError),
 }
 
+/// Why planning stopped, with the search when one ran (the app replays failed searches too).
+#[derive(Debug, Clone)]
+pub struct PlanError {
+    pub failure: PlanFailure,
+    pub search: Option<Box<SearchResult>>,
+}
+
+impl PlanError {
+    fn without_search(failure: PlanFailure) -> Self {
+        Self {
+            failure,
+            search: None,
+        }
+    }
+}
+
 /// A finished search and, when it succeeded, the shortened waypoints.
 #[derive(Debug, Clone)]
 pub struct Planned {
@@ -51,7 +67,10 @@ impl Scene {
             let what = match &self.goal {
                 Some(Goal::Target(k)) => {
                     let c = self.obstacles[*k].center;
-                    format!("target obstacle {k} at ({:.3}, {:.3}, {:.3})", c[0], c[1], c[2])
+                    format!(
+                        "target obstacle {k} at ({:.3}, {:.3}, {:.3})",
+                        c[0], c[1], c[2]
+                    )
                 }
                 _ => "goal pose".to_string(),
             };
@@ -68,14 +87,21 @@ impl Scene {
     }
 
     /// Resolves the goal, searches with the scene's planner and shortens the path.
-    pub fn plan(&self) -> Result<Planned, (PlanFailure, Option<SearchResult>)> {
+    pub fn plan(&self) -> Result<Planned, PlanError> {
         let began = Instant::now();
-        let goal = self.goal_configuration().map_err(|f| (f, None))?;
+        let goal = self
+            .goal_configuration()
+            .map_err(PlanError::without_search)?;
         let world = self.collision_world();
         let result = search(&world, &self.start, &goal, &self.planner);
         let path = match &result.path {
             Ok(p) => p.clone(),
-            Err(f) => return Err((PlanFailure::Search(f.clone()), Some(result))),
+            Err(f) => {
+                return Err(PlanError {
+                    failure: PlanFailure::Search(f.clone()),
+                    search: Some(Box::new(result)),
+                });
+            }
         };
         let mut prover = Prover::new(&world);
         let mut sampler = Sampler::new(self.planner.seed ^ 0x5eed, self.robot.limits());
@@ -83,7 +109,7 @@ impl Scene {
         let plan_ms = began.elapsed().as_secs_f64() * 1e3;
         let began = Instant::now();
         let smoothed = smooth_proven(&world, &shortened, &self.smoothing_options())
-            .map_err(|e| (PlanFailure::Trajectory(e), None))?;
+            .map_err(|e| PlanError::without_search(PlanFailure::Trajectory(e)))?;
         Ok(Planned {
             goal,
             search: result,

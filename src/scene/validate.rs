@@ -32,10 +32,19 @@ pub struct Source<'a> {
 impl Source<'_> {
     fn line(&self, span: &Range<usize>) -> usize {
         let end = span.start.min(self.text.len());
-        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+        self.text.as_bytes()[..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1
     }
 
-    pub fn error(&self, span: Option<Range<usize>>, key: &str, message: impl Into<String>) -> SceneError {
+    pub fn error(
+        &self,
+        span: Option<Range<usize>>,
+        key: &str,
+        message: impl Into<String>,
+    ) -> SceneError {
         SceneError {
             file: self.name.to_string(),
             line: span.map(|s| self.line(&s)),
@@ -60,7 +69,11 @@ impl Source<'_> {
             return Err(self.at(value, key, format!("{v} is not a finite number")));
         }
         if v.abs() > MAX_LENGTH {
-            return Err(self.at(value, key, format!("{v} is out of range (|x| <= {MAX_LENGTH})")));
+            return Err(self.at(
+                value,
+                key,
+                format!("{v} is out of range (|x| <= {MAX_LENGTH})"),
+            ));
         }
         Ok(v)
     }
@@ -88,7 +101,11 @@ impl Source<'_> {
     fn limits(&self, value: &Spanned<[f64; 2]>, key: &str) -> Result<[f64; 2], SceneError> {
         let [lo, hi] = self.finite_all(value, key)?;
         if lo >= hi {
-            return Err(self.at(value, key, format!("lower limit {lo} must be < upper limit {hi}")));
+            return Err(self.at(
+                value,
+                key,
+                format!("lower limit {lo} must be < upper limit {hi}"),
+            ));
         }
         Ok([lo, hi])
     }
@@ -130,13 +147,20 @@ fn build_robot(
     };
     let links = links.unwrap_or_default();
     if links.is_empty() {
-        return Err(src.error(section_span, "links", "the robot needs at least one [[links]] entry"));
+        return Err(src.error(
+            section_span,
+            "links",
+            "the robot needs at least one [[links]] entry",
+        ));
     }
     if links.len() > MAX_JOINTS {
         return Err(src.error(
             Some(links[MAX_JOINTS].span()),
             "links",
-            format!("at most {MAX_JOINTS} joints are supported, got {}", links.len()),
+            format!(
+                "at most {MAX_JOINTS} joints are supported, got {}",
+                links.len()
+            ),
         ));
     }
     let mut chain = Vec::with_capacity(links.len());
@@ -173,7 +197,11 @@ fn build_robot(
         let from = src.finite(&c.from, &key("from"))?;
         let to = src.finite(&c.to, &key("to"))?;
         if from >= to {
-            return Err(src.at(&c.to, &key("to"), format!("`from` ({from}) must be < `to` ({to})")));
+            return Err(src.at(
+                &c.to,
+                &key("to"),
+                format!("`from` ({from}) must be < `to` ({to})"),
+            ));
         }
         bodies.push(LinkCylinder {
             frame: frame as usize,
@@ -204,11 +232,19 @@ fn robot_from_section(
     let s = section.get_ref();
     let mut robot = match (&s.file, s.has_inline_robot()) {
         (Some(file), true) => {
-            return Err(src.at(file, "robot.file", "give either `file` or the robot's keys inline, not both"));
+            return Err(src.at(
+                file,
+                "robot.file",
+                "give either `file` or the robot's keys inline, not both",
+            ));
         }
         (Some(file), false) => {
-            let (name, text) = resolve(file.get_ref()).map_err(|e| src.at(file, "robot.file", e))?;
-            let robot_src = Source { name: &name, text: &text };
+            let (name, text) =
+                resolve(file.get_ref()).map_err(|e| src.at(file, "robot.file", e))?;
+            let robot_src = Source {
+                name: &name,
+                text: &text,
+            };
             let parsed: RobotFile = toml::from_str(&text).map_err(|e| robot_src.toml_error(&e))?;
             robot_from_file(&robot_src, parsed)?
         }
@@ -228,10 +264,19 @@ fn robot_from_section(
             return Err(src.at(
                 limits,
                 "robot.limits",
-                format!("has {} entries, the robot has {} joints", limits.get_ref().len(), robot.dof()),
+                format!(
+                    "has {} entries, the robot has {} joints",
+                    limits.get_ref().len(),
+                    robot.dof()
+                ),
             ));
         }
-        for (i, (lim, link)) in limits.get_ref().iter().zip(robot.links.iter_mut()).enumerate() {
+        for (i, (lim, link)) in limits
+            .get_ref()
+            .iter()
+            .zip(robot.links.iter_mut())
+            .enumerate()
+        {
             link.limits = src.limits(lim, &format!("robot.limits[{i}] (joint {})", i + 1))?;
         }
     }
@@ -249,12 +294,20 @@ fn joint_vector(
         return Err(src.at(
             value,
             key,
-            format!("has {} values, the robot has {} joints", q.len(), robot.dof()),
+            format!(
+                "has {} values, the robot has {} joints",
+                q.len(),
+                robot.dof()
+            ),
         ));
     }
     for (j, (v, link)) in q.iter().zip(&robot.links).enumerate() {
         if !v.is_finite() {
-            return Err(src.at(value, key, format!("joint {} is {v}, not a finite number", j + 1)));
+            return Err(src.at(
+                value,
+                key,
+                format!("joint {} is {v}, not a finite number", j + 1),
+            ));
         }
         let [lo, hi] = link.limits;
         if *v < lo || *v > hi {
@@ -276,14 +329,23 @@ fn obstacle(src: &Source, index: usize, o: &ObstacleFile) -> Result<Ball, SceneE
     })
 }
 
-fn goal(src: &Source, g: &Spanned<GoalFile>, robot: &Robot, obstacles: usize) -> Result<Goal, SceneError> {
+fn goal(
+    src: &Source,
+    g: &Spanned<GoalFile>,
+    robot: &Robot,
+    obstacles: usize,
+) -> Result<Goal, SceneError> {
     let v = g.get_ref();
     let given = [v.q.is_some(), v.target.is_some(), v.pose.is_some()]
         .iter()
         .filter(|b| **b)
         .count();
     if given != 1 {
-        return Err(src.at(g, "goal", format!("give exactly one of `q`, `target` or `pose` (got {given})")));
+        return Err(src.at(
+            g,
+            "goal",
+            format!("give exactly one of `q`, `target` or `pose` (got {given})"),
+        ));
     }
     if let Some(q) = &v.q {
         return Ok(Goal::Joints(joint_vector(src, q, "goal.q", robot)?));
@@ -301,17 +363,31 @@ fn goal(src: &Source, g: &Spanned<GoalFile>, robot: &Robot, obstacles: usize) ->
     }
     let pose = v.pose.as_ref().expect("one goal form is present");
     let p = pose.get_ref();
-    let flat: Vec<f64> = p.position.iter().chain(p.rotation.iter().flatten()).copied().collect();
+    let flat: Vec<f64> = p
+        .position
+        .iter()
+        .chain(p.rotation.iter().flatten())
+        .copied()
+        .collect();
     if flat.iter().any(|x| !x.is_finite()) {
-        return Err(src.at(pose, "goal.pose", "position and rotation must be finite numbers"));
+        return Err(src.at(
+            pose,
+            "goal.pose",
+            "position and rotation must be finite numbers",
+        ));
     }
     let r = p.rotation;
     let m = Matrix3::new(
         r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
     );
-    let orthonormal = (m * m.transpose() - Matrix3::identity()).norm() < 1e-6 && m.determinant() > 0.0;
+    let orthonormal =
+        (m * m.transpose() - Matrix3::identity()).norm() < 1e-6 && m.determinant() > 0.0;
     if !orthonormal {
-        return Err(src.at(pose, "goal.pose.rotation", "is not a rotation matrix (orthonormal, det = +1)"));
+        return Err(src.at(
+            pose,
+            "goal.pose.rotation",
+            "is not a rotation matrix (orthonormal, det = +1)",
+        ));
     }
     Ok(Goal::Pose(Pose::from_parts(
         Translation3::new(p.position[0], p.position[1], p.position[2]),
@@ -343,7 +419,11 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
     if let Some(m) = &p.max_iterations {
         let v = *m.get_ref();
         if v < 1 || v as u64 > MAX_ITERATIONS {
-            return Err(src.at(m, "planner.max_iterations", format!("must be in 1..={MAX_ITERATIONS}, got {v}")));
+            return Err(src.at(
+                m,
+                "planner.max_iterations",
+                format!("must be in 1..={MAX_ITERATIONS}, got {v}"),
+            ));
         }
         config.max_iterations = v as u64;
     }
@@ -357,7 +437,11 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
     if let Some(b) = &p.goal_bias {
         let v = src.finite(b, "planner.goal_bias")?;
         if !(0.0..=1.0).contains(&v) {
-            return Err(src.at(b, "planner.goal_bias", format!("must be in [0, 1], got {v}")));
+            return Err(src.at(
+                b,
+                "planner.goal_bias",
+                format!("must be in [0, 1], got {v}"),
+            ));
         }
         config.goal_bias = Some(v);
     }
@@ -384,7 +468,11 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
     if let Some(dt) = &t.dt {
         let v = src.positive(dt, "trajectory.dt")?;
         if v < super::MIN_DT {
-            return Err(src.at(dt, "trajectory.dt", format!("must be >= {} s, got {v}", super::MIN_DT)));
+            return Err(src.at(
+                dt,
+                "trajectory.dt",
+                format!("must be >= {} s, got {v}", super::MIN_DT),
+            ));
         }
         settings.dt = v;
     }
@@ -422,7 +510,10 @@ pub fn scene_from_file(
         return Err(src.at(
             &file.obstacles[MAX_OBSTACLES],
             "obstacles",
-            format!("at most {MAX_OBSTACLES} obstacles are supported, got {}", file.obstacles.len()),
+            format!(
+                "at most {MAX_OBSTACLES} obstacles are supported, got {}",
+                file.obstacles.len()
+            ),
         ));
     }
     let obstacles = file
@@ -436,7 +527,11 @@ pub fn scene_from_file(
         None => {
             let zero = vec![0.0; robot.dof()];
             if !robot.within_limits(&zero) {
-                return Err(src.error(None, "start", "missing, and the zero configuration is outside the limits"));
+                return Err(src.error(
+                    None,
+                    "start",
+                    "missing, and the zero configuration is outside the limits",
+                ));
             }
             zero
         }

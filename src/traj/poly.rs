@@ -105,7 +105,9 @@ impl PiecewisePoly {
         let mut coeffs = Vec::new();
         for part in parts {
             if part.dof != first.dof || part.degree != first.degree {
-                return Err(TrajError::Unsupported("concatenated pieces differ in joints or degree"));
+                return Err(TrajError::Unsupported(
+                    "concatenated pieces differ in joints or degree",
+                ));
             }
             durations.extend_from_slice(&part.durations);
             coeffs.extend_from_slice(&part.coeffs);
@@ -193,7 +195,10 @@ impl PiecewisePoly {
     pub fn derivative_bound(&self, order: usize) -> Vec<f64> {
         let mut bound = vec![0.0_f64; self.dof];
         for piece in 0..self.durations.len() {
-            for (b, p) in bound.iter_mut().zip(self.piece_derivative_bound(piece, order)) {
+            for (b, p) in bound
+                .iter_mut()
+                .zip(self.piece_derivative_bound(piece, order))
+            {
                 *b = b.max(p);
             }
         }

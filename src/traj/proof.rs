@@ -103,7 +103,9 @@ pub fn smooth_proven(
     let mut inserted = 0;
     for round in 0..=options.max_rounds {
         let durations = allocate_durations(&waypoints, &options.v_max, &options.a_max, 1e-3)?;
-        let built = options.method.build(&waypoints, &durations, &EndConditions::default())?;
+        let built = options
+            .method
+            .build(&waypoints, &durations, &EndConditions::default())?;
         let (trajectory, _) = time_scale(&built, &options.v_max, &options.a_max)?;
         let proof = prove_trajectory(world, &trajectory);
         checks += proof.checks;
@@ -133,7 +135,9 @@ pub fn smooth_proven(
     if !proof.is_free() {
         // Each piece runs on its straight proven segment, so this cannot happen unless the
         // polyline itself was not proven.
-        return Err(TrajError::Unsupported("the polyline given to smoothing is not collision-free"));
+        return Err(TrajError::Unsupported(
+            "the polyline given to smoothing is not collision-free",
+        ));
     }
     Ok(Smoothed {
         trajectory,
@@ -163,7 +167,10 @@ fn segment_of_piece(traj: &PiecewisePoly, durations: &[f64], piece: usize) -> us
 }
 
 /// Rest-to-rest min-jerk on each straight segment: the curve never leaves the polyline.
-fn stop_at_each(waypoints: &[Vec<f64>], options: &SmoothingOptions) -> Result<PiecewisePoly, TrajError> {
+fn stop_at_each(
+    waypoints: &[Vec<f64>],
+    options: &SmoothingOptions,
+) -> Result<PiecewisePoly, TrajError> {
     let durations = allocate_durations(waypoints, &options.v_max, &options.a_max, 1e-3)?;
     let mut pieces = Vec::new();
     for (pair, h) in waypoints.windows(2).zip(&durations) {

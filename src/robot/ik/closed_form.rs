@@ -87,9 +87,15 @@ fn branches(links: &[Link], target_in_base: &Pose, theta4_reference: f64) -> Vec
             let x = a2 + u * c3 - v * s3;
             let y = u * s3 + v * c3;
             let theta2 = height.atan2(r) - y.atan2(x);
-            let r03 = *link_transform(Convention::Modified, &links[0], theta1).rotation.matrix()
-                * link_transform(Convention::Modified, &links[1], theta2).rotation.matrix()
-                * link_transform(Convention::Modified, &links[2], theta3).rotation.matrix();
+            let r03 = *link_transform(Convention::Modified, &links[0], theta1)
+                .rotation
+                .matrix()
+                * link_transform(Convention::Modified, &links[1], theta2)
+                    .rotation
+                    .matrix()
+                * link_transform(Convention::Modified, &links[2], theta3)
+                    .rotation
+                    .matrix();
             let m = rot_x(links[3].alpha).transpose() * r03.transpose() * rot;
             let s4 = sign(links[4].alpha.sin());
             let s5 = sign(links[5].alpha.sin());

@@ -99,11 +99,9 @@ fn dedupe_and_sort(mut solutions: Vec<Vec<f64>>, near: &[f64]) -> Vec<Vec<f64>> 
     solutions.sort_by(|a, b| distance(a).total_cmp(&distance(b)));
     let mut unique: Vec<Vec<f64>> = Vec::with_capacity(solutions.len());
     for candidate in solutions {
-        let duplicate = unique.iter().any(|u| {
-            u.iter()
-                .zip(&candidate)
-                .all(|(a, b)| (a - b).abs() < 1e-7)
-        });
+        let duplicate = unique
+            .iter()
+            .any(|u| u.iter().zip(&candidate).all(|(a, b)| (a - b).abs() < 1e-7));
         if !duplicate {
             unique.push(candidate);
         }

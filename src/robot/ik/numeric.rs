@@ -49,7 +49,11 @@ pub fn solve_numeric(
     }
     for start in starts {
         if let Some(q) = descend(robot, target, start, options.max_iterations) {
-            solutions.extend(limit_shifts(robot, &q).into_iter().filter(|s| reaches(robot, s, target)));
+            solutions.extend(
+                limit_shifts(robot, &q)
+                    .into_iter()
+                    .filter(|s| reaches(robot, s, target)),
+            );
         }
     }
     dedupe_and_sort(solutions, near)
@@ -82,7 +86,9 @@ fn descend(robot: &Robot, target: &Pose, mut q: Vec<f64>, iterations: usize) -> 
             break;
         }
         let jac = robot.jacobian(&q);
-        let jjt: Matrix6<f64> = (&jac * jac.transpose()).fixed_view::<6, 6>(0, 0).into_owned();
+        let jjt: Matrix6<f64> = (&jac * jac.transpose())
+            .fixed_view::<6, 6>(0, 0)
+            .into_owned();
         let mut improved = false;
         for _ in 0..8 {
             let damped = jjt + Matrix6::identity() * (damping * damping);
@@ -90,7 +96,8 @@ fn descend(robot: &Robot, target: &Pose, mut q: Vec<f64>, iterations: usize) -> 
                 damping *= 4.0;
                 continue;
             };
-            let step: DVector<f64> = jac.transpose() * DVector::from_column_slice(chol.solve(&error).as_slice());
+            let step: DVector<f64> =
+                jac.transpose() * DVector::from_column_slice(chol.solve(&error).as_slice());
             let candidate = clamp_to_limits(
                 robot,
                 q.iter().zip(step.iter()).map(|(a, b)| a + b).collect(),

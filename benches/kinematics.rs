@@ -1,0 +1,72 @@
+//! FK, the configuration check against 4, 12 and 50 balls, and IK (closed form and numeric).
+
+use std::hint::black_box;
+
+use armviz::collision::{Ball, CollisionWorld, Scratch, balls};
+use armviz::robot::ik::{NumericIkOptions, solve_numeric};
+use armviz::robot::{Pose, solve_ik};
+use armviz::scene::builtin_robot;
+use criterion::{Criterion, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn random_balls(n: usize, rng: &mut ChaCha8Rng) -> Vec<Ball> {
+    (0..n)
+        .map(|_| Ball {
+            center: [
+                rng.random_range(-0.9..0.9),
+                rng.random_range(-0.9..0.9),
+                rng.random_range(0.1..1.4),
+            ],
+            radius: rng.random_range(0.03..0.1),
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let robot = builtin_robot();
+    let q = [0.3, -0.6, 0.4, 0.2, 0.7, -0.1];
+    let mut frames = vec![Pose::identity(); 6];
+    c.bench_function("fk_all_frames", |b| {
+        b.iter(|| robot.fk_into(black_box(&q), &mut frames))
+    });
+
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    for n in [4, 12, 50] {
+        let world =
+            CollisionWorld::new(robot.clone(), balls(&random_balls(n, &mut rng)), &[], 0.01);
+        let mut scratch = Scratch::default();
+        let mut margins = vec![0.0; world.cylinder_count()];
+        c.bench_function(&format!("check_config_{n}_balls"), |b| {
+            b.iter(|| world.cylinder_margins(black_box(&q), &mut scratch, &mut margins))
+        });
+        c.bench_function(&format!("is_free_{n}_balls"), |b| {
+            b.iter(|| world.is_free(black_box(&q), &mut scratch))
+        });
+    }
+
+    let target = robot.tool_pose(&q);
+    c.bench_function("ik_closed_form_all_branches", |b| {
+        b.iter(|| solve_ik(&robot, black_box(&target), &[0.0; 6]))
+    });
+    let mut edited = robot.clone();
+    edited.links[4].a = 0.03;
+    let target = edited.tool_pose(&q);
+    let options = NumericIkOptions {
+        restarts: 0,
+        ..NumericIkOptions::default()
+    };
+    c.bench_function("ik_numeric_one_start", |b| {
+        b.iter(|| {
+            solve_numeric(
+                &edited,
+                black_box(&target),
+                &[0.2, -0.5, 0.3, 0.1, 0.6, 0.0],
+                &options,
+            )
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,69 @@
+//! Nearest neighbours (kd-tree against a linear scan by tree size), proven edges, and the
+//! planners on the seed scene.
+
+use std::hint::black_box;
+
+use armviz::collision::EdgeScratch;
+use armviz::plan::{Algorithm, NearestIndex, search};
+use armviz::scene::builtin_scene;
+use criterion::{Criterion, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn bench(c: &mut Criterion) {
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    for size in [16, 64, 256, 1024, 10_000, 100_000] {
+        let mut index = NearestIndex::new(6);
+        for i in 0..size {
+            let q: Vec<f64> = (0..6).map(|_| rng.random_range(-3.1..3.1)).collect();
+            index.insert(&q, i);
+        }
+        let probes: Vec<Vec<f64>> = (0..64)
+            .map(|_| (0..6).map(|_| rng.random_range(-3.1..3.1)).collect())
+            .collect();
+        let mut at = 0;
+        c.bench_function(&format!("nearest_kdtree_{size}"), |b| {
+            b.iter(|| {
+                at = (at + 1) % probes.len();
+                index.nearest(black_box(&probes[at]))
+            })
+        });
+        c.bench_function(&format!("nearest_linear_{size}"), |b| {
+            b.iter(|| {
+                at = (at + 1) % probes.len();
+                index.nearest_linear(black_box(&probes[at]))
+            })
+        });
+    }
+
+    let scene = builtin_scene("seed").unwrap();
+    let world = scene.collision_world();
+    let goal = scene.goal_configuration().unwrap();
+    let mut scratch = EdgeScratch::default();
+    let a = scene.start.clone();
+    let b: Vec<f64> = a
+        .iter()
+        .zip(&goal)
+        .map(|(x, y)| x + 0.3 * (y - x))
+        .collect();
+    c.bench_function("prove_edge_seed_free", |bench| {
+        bench.iter(|| world.prove_edge(black_box(&a), black_box(&b), &mut scratch))
+    });
+
+    let mut group = c.benchmark_group("plan_seed");
+    group.sample_size(20);
+    for algorithm in Algorithm::ALL {
+        let mut config = scene.planner.clone();
+        config.algorithm = algorithm;
+        if algorithm == Algorithm::RrtStar {
+            config.max_iterations = 2000;
+        }
+        group.bench_function(algorithm.name(), |bench| {
+            bench.iter(|| search(&world, &scene.start, &goal, black_box(&config)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,451 @@
+//! The armviz window: eframe with the wgpu renderer. The 3D view is an egui-wgpu paint
+//! callback drawing with `crate::render`; planning runs on worker threads; the panels edit the
+//! scene, replay the search and the trajectory, and jog the arm.
+
+mod files;
+mod jog;
+mod panels;
+mod replay;
+mod state;
+mod viewport;
+mod worker;
+
+#[cfg(test)]
+mod tests;
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use egui::{CentralPanel, CollapsingHeader, Id, Modal, Panel, ScrollArea, Ui, ViewportCommand};
+
+use panels::planner::{self, Live};
+use panels::{jog::Pendant, plots::Plots, robot::RobotEditor};
+use replay::{Mode, Replay};
+use state::Model;
+use viewport::Viewport;
+use worker::{Job, Worker};
+
+use crate::render::Frame;
+use crate::render::scene_view::{SceneView, TreeStep, build_frame, default_camera};
+use crate::scene::Scene;
+
+/// What `run` prints when there is no display to open a window on.
+pub const NO_DISPLAY: &str =
+    "no display: set DISPLAY or WAYLAND_DISPLAY, or render headless with `armviz snapshot`";
+
+/// How often unsaved changes are written to the autosave file.
+const AUTOSAVE_EVERY: Duration = Duration::from_secs(30);
+
+/// Opens the window on `scene` (read from `path`, if any). Without a path (the built-in seed)
+/// the scene is planned at once so the tree grows and the arm moves within seconds.
+pub fn run(scene: Scene, path: Option<PathBuf>) -> Result<(), String> {
+    let has_display = ["DISPLAY", "WAYLAND_DISPLAY", "WAYLAND_SOCKET"]
+        .iter()
+        .any(|key| std::env::var_os(key).is_some_and(|v| !v.is_empty()));
+    if !has_display {
+        return Err(NO_DISPLAY.to_string());
+    }
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default()
+            .with_title(format!("armviz — {}", scene.name))
+            .with_app_id("armviz")
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([960.0, 600.0]),
+        ..Default::default()
+    };
+    let startup = Startup {
+        autosave: files::default_autosave_path(),
+        plan_now: path.is_none(),
+    };
+    eframe::run_native(
+        "armviz",
+        options,
+        Box::new(move |cc| Ok(Box::new(ArmvizApp::with_startup(cc, scene, path, startup)))),
+    )
+    .map_err(|e| {
+        let text = e.to_string().replace('\n', " ");
+        if text.contains("DISPLAY") { NO_DISPLAY.to_string() } else { format!("cannot open the window: {text}") }
+    })
+}
+
+/// What happens when the window opens besides showing the scene.
+struct Startup {
+    /// Where unsaved changes are kept; `None` turns autosave (and recovery) off.
+    autosave: Option<PathBuf>,
+    /// Plan the scene straight away.
+    plan_now: bool,
+}
+
+/// One line at the top of the window: the outcome of the last action.
+struct Status {
+    text: String,
+    error: bool,
+}
+
+pub struct ArmvizApp {
+    model: Model,
+    worker: Worker,
+    replay: Replay,
+    viewport: Viewport,
+    robot_editor: RobotEditor,
+    pendant: Pendant,
+    plots: Plots,
+    live: Live,
+    /// The path field of the file bar.
+    path_text: String,
+    status: Option<Status>,
+    autosave: Option<PathBuf>,
+    autosaved: (Instant, u64),
+    /// An autosave newer than the opened file, offered for recovery.
+    recover: Option<PathBuf>,
+    confirm_quit: bool,
+    quit_confirmed: bool,
+    /// False when eframe gave no wgpu render state (the 3D view then says so).
+    has_gpu: bool,
+    title: String,
+}
+
+impl ArmvizApp {
+    /// The app on `scene` (opened from `path`, if any), with autosave in its default place.
+    pub fn new(cc: &eframe::CreationContext, scene: Scene, path: Option<PathBuf>) -> Self {
+        let startup = Startup {
+            autosave: files::default_autosave_path(),
+            plan_now: false,
+        };
+        Self::with_startup(cc, scene, path, startup)
+    }
+
+    fn with_startup(cc: &eframe::CreationContext, scene: Scene, path: Option<PathBuf>, startup: Startup) -> Self {
+        let has_gpu = match &cc.wgpu_render_state {
+            Some(render_state) => {
+                viewport::install(render_state);
+                true
+            }
+            None => false,
+        };
+        let path_text = match &path {
+            Some(p) => p.display().to_string(),
+            None => format!("{}.toml", scene.name),
+        };
+        let recover = startup
+            .autosave
+            .clone()
+            .filter(|a| files::autosave_is_newer(a, path.as_deref()));
+        let model = Model::new(scene, path);
+        let mut app = Self {
+            worker: Worker::new(cc.egui_ctx.clone()),
+            replay: Replay::default(),
+            viewport: Viewport::new(default_camera()),
+            robot_editor: RobotEditor::new(&model),
+            pendant: Pendant::default(),
+            plots: Plots { quantity: panels::plots::Quantity::Position },
+            live: Live { enabled: false, last_ms: None },
+            path_text,
+            status: None,
+            autosave: startup.autosave,
+            autosaved: (Instant::now(), model.revision),
+            recover,
+            confirm_quit: false,
+            quit_confirmed: false,
+            has_gpu,
+            title: String::new(),
+            model,
+        };
+        if !has_gpu {
+            app.error("no wgpu renderer: the 3D view is off");
+        }
+        if startup.plan_now {
+            app.plan();
+        }
+        app
+    }
+
+    fn info(&mut self, text: impl Into<String>) {
+        self.status = Some(Status { text: text.into(), error: false });
+    }
+
+    fn error(&mut self, text: impl Into<String>) {
+        self.status = Some(Status { text: text.into(), error: true });
+    }
+
+    /// Plans a copy of the scene on a worker thread.
+    fn plan(&mut self) {
+        let job = Job {
+            scene: self.model.scene.clone(),
+            revision: self.model.revision,
+            live: false,
+        };
+        if let Err(e) = self.worker.request(job) {
+            self.error(e);
+        }
+    }
+
+    /// While an obstacle is dragged: replan if the last live plan fitted the budget, and
+    /// always once the drag ends.
+    fn live_replan(&mut self, released: bool) {
+        let fits = self.live.last_ms.is_none_or(|ms| ms <= planner::LIVE_BUDGET_MS);
+        if !self.live.enabled || !(released || fits) {
+            return;
+        }
+        let job = Job {
+            scene: self.model.scene.clone(),
+            revision: self.model.revision,
+            live: true,
+        };
+        if let Err(e) = self.worker.request(job) {
+            self.error(e);
+        }
+    }
+
+    fn receive_plan(&mut self) {
+        let Some(view) = self.worker.poll() else {
+            return;
+        };
+        if view.live {
+            self.live.last_ms = Some(view.elapsed_ms);
+            if view.planned().is_some() && self.replay.mode != Mode::Trajectory {
+                self.replay.start_trajectory();
+            }
+        } else {
+            self.replay.start_tree(view.log().map_or(0, |l| l.iterations()));
+            match &view.outcome {
+                Ok(_) => self.info(format!("planned in {:.0} ms", view.elapsed_ms)),
+                Err(message) => self.error(format!("planning failed: {message}")),
+            }
+        }
+        self.model.plan = Some(view);
+    }
+
+    fn animate(&mut self, ctx: &egui::Context) {
+        let dt = f64::from(ctx.input(|i| i.stable_dt).min(0.1));
+        let plan = self.model.plan.as_ref();
+        let iterations = plan.and_then(|p| p.log()).map_or(0, |l| l.iterations());
+        let duration = plan.and_then(|p| p.duration());
+        if self.replay.advance(dt, iterations, duration) {
+            ctx.request_repaint();
+        }
+    }
+
+    fn autosave_tick(&mut self, ctx: &egui::Context) {
+        let Some(path) = &self.autosave else {
+            return;
+        };
+        if !self.model.is_dirty() || self.autosaved.1 == self.model.revision {
+            return;
+        }
+        let due = self.autosaved.0.elapsed();
+        if due < AUTOSAVE_EVERY {
+            ctx.request_repaint_after(AUTOSAVE_EVERY - due);
+            return;
+        }
+        let result = files::save_scene(&self.model.scene, path);
+        self.autosaved = (Instant::now(), self.model.revision);
+        if let Err(e) = result {
+            self.error(format!("autosave failed: {e}"));
+        }
+    }
+
+    /// Removes the autosave: the session ended cleanly or the user discarded it.
+    fn drop_autosave(&self) {
+        if let Some(path) = &self.autosave {
+            // Absent already is fine; anything else only means a stale recovery offer later.
+            let _ = std::fs::remove_file(path);
+        }
+    }
+
+    fn update_title(&mut self, ctx: &egui::Context) {
+        let name = match &self.model.path {
+            Some(p) => p.display().to_string(),
+            None => self.model.scene.name.clone(),
+        };
+        let dirty = if self.model.is_dirty() { " •" } else { "" };
+        let title = format!("armviz — {name}{dirty}");
+        if title != self.title {
+            ctx.send_viewport_cmd(ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    /// The frame the viewport shows for the current replay mode.
+    fn scene_frame(&self) -> Frame {
+        let plan = self.model.plan.as_ref();
+        let mut q = self.model.q.clone();
+        let (mut tree, mut path, mut trail) = (None, None, None);
+        match (self.replay.mode, plan) {
+            (Mode::Tree, Some(p)) => {
+                if let Some(log) = p.log().filter(|l| l.iterations() > 0) {
+                    let iteration = self.replay.iteration.min(log.iterations() - 1);
+                    tree = Some(TreeStep { log, geometry: &p.geometry, iteration, mark: true });
+                    if iteration + 1 == log.iterations() {
+                        path = p.planned().map(|x| x.smoothed.waypoints.as_slice());
+                    }
+                }
+            }
+            (Mode::Trajectory, Some(p)) => {
+                if let Some(planned) = p.planned() {
+                    q = planned.smoothed.trajectory.eval(self.replay.t).q;
+                    path = Some(planned.smoothed.waypoints.as_slice());
+                    trail = Some(p.trail.as_slice());
+                }
+            }
+            (_, Some(p)) => trail = Some(p.trail.as_slice()),
+            _ => {}
+        }
+        build_frame(&SceneView {
+            scene: &self.model.scene,
+            world: &self.model.world,
+            q: &q,
+            camera: self.viewport.camera,
+            tree,
+            path,
+            trail,
+            selected_obstacle: self.model.selected,
+        })
+    }
+
+    fn viewport_ui(&mut self, ui: &mut Ui) {
+        let (rect, interaction) = self.viewport.interact(ui, &mut self.model);
+        if interaction.moved || interaction.released {
+            self.live_replan(interaction.released);
+        }
+        if self.has_gpu {
+            let frame = self.scene_frame();
+            self.viewport.paint(ui, rect, frame);
+        }
+        let caption = match (self.replay.mode, self.model.plan.as_ref().and_then(|p| p.log())) {
+            (Mode::Tree, Some(log)) => format!("tree growth · iteration {} / {}", self.replay.iteration + 1, log.iterations()),
+            (Mode::Trajectory, Some(_)) => format!("trajectory · t = {:.2} s", self.replay.t),
+            _ => "pendant pose".to_string(),
+        };
+        let caption = if self.has_gpu { caption } else { format!("{caption} · no 3D view (no wgpu renderer)") };
+        ui.painter().text(
+            rect.left_top() + egui::vec2(10.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            caption,
+            egui::FontId::proportional(14.0),
+            egui::Color32::from_gray(220),
+        );
+    }
+
+    fn scene_panel(&mut self, ui: &mut Ui) {
+        ScrollArea::vertical().show(ui, |ui| {
+            CollapsingHeader::new("Robot").default_open(false).show(ui, |ui| {
+                self.robot_editor.show(ui, &mut self.model);
+            });
+            CollapsingHeader::new("Obstacles").default_open(true).show(ui, |ui| {
+                panels::obstacles::show(ui, &mut self.model);
+            });
+            CollapsingHeader::new("Planner").default_open(true).show(ui, |ui| {
+                match planner::show(ui, &mut self.model, self.worker.busy(), &mut self.live) {
+                    Some(planner::Action::Plan) => self.plan(),
+                    Some(planner::Action::Cancel) => {
+                        self.worker.cancel();
+                        self.info("planning cancelled");
+                    }
+                    None => {}
+                }
+            });
+            CollapsingHeader::new("Trajectory").default_open(false).show(ui, |ui| {
+                panels::trajectory::show(ui, &mut self.model);
+            });
+        });
+    }
+
+    fn motion_panel(&mut self, ui: &mut Ui) {
+        ScrollArea::vertical().show(ui, |ui| {
+            CollapsingHeader::new("Replay").default_open(true).show(ui, |ui| {
+                panels::replay::show(ui, &mut self.replay, self.model.plan.as_ref());
+            });
+            CollapsingHeader::new("Jog").default_open(true).show(ui, |ui| {
+                self.pendant.show(ui, &mut self.model, &mut self.replay);
+            });
+        });
+    }
+
+    fn modals(&mut self, ctx: &egui::Context) {
+        if let Some(path) = self.recover.clone() {
+            Modal::new(Id::new("recover autosave")).show(ctx, |ui| {
+                ui.heading("Recover unsaved changes?");
+                ui.label(format!("An autosave from an earlier session is newer than the scene:\n{}", path.display()));
+                ui.horizontal(|ui| {
+                    if ui.button("Recover autosave").clicked() {
+                        self.recover = None;
+                        match files::open_scene(&path) {
+                            Ok(scene) => {
+                                let original = self.model.path.clone();
+                                self.model.replace(scene, original, true);
+                                self.info("recovered the autosave; save to keep it");
+                            }
+                            Err(e) => self.error(format!("cannot recover: {e}")),
+                        }
+                    }
+                    if ui.button("Discard it").clicked() {
+                        self.recover = None;
+                        self.drop_autosave();
+                    }
+                });
+            });
+        }
+        if self.confirm_quit {
+            Modal::new(Id::new("confirm quit")).show(ctx, |ui| {
+                ui.heading("Unsaved changes");
+                ui.label("The scene has changes that are not saved.");
+                ui.horizontal(|ui| {
+                    if ui.button("Save and quit").clicked() {
+                        self.confirm_quit = false;
+                        if panels::files::save(self) {
+                            self.quit_confirmed = true;
+                            ctx.send_viewport_cmd(ViewportCommand::Close);
+                        }
+                    }
+                    if ui.button("Quit without saving").clicked() {
+                        self.confirm_quit = false;
+                        self.quit_confirmed = true;
+                        self.drop_autosave();
+                        ctx.send_viewport_cmd(ViewportCommand::Close);
+                    }
+                    if ui.button("Cancel").clicked() {
+                        self.confirm_quit = false;
+                    }
+                });
+            });
+        }
+    }
+}
+
+impl eframe::App for ArmvizApp {
+    fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.receive_plan();
+        self.animate(&ctx);
+        self.autosave_tick(&ctx);
+        if ctx.input(|i| i.viewport().close_requested()) && self.model.is_dirty() && !self.quit_confirmed {
+            ctx.send_viewport_cmd(ViewportCommand::CancelClose);
+            self.confirm_quit = true;
+        }
+        self.update_title(&ctx);
+
+        Panel::top("file bar").show(ui, |ui| panels::files::bar(ui, self, frame.wgpu_render_state()));
+        Panel::left("scene panel")
+            .resizable(true)
+            .default_size(390.0)
+            .show(ui, |ui| self.scene_panel(ui));
+        Panel::right("motion panel")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| self.motion_panel(ui));
+        Panel::bottom("plots")
+            .resizable(true)
+            .default_size(210.0)
+            .show(ui, |ui| self.plots.show(ui, &self.model, &self.replay));
+        CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
+        self.modals(&ctx);
+    }
+
+    fn on_exit(&mut self) {
+        if !self.model.is_dirty() {
+            self.drop_autosave();
+        }
+    }
+}

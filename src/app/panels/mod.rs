@@ -1,0 +1,37 @@
+//! The side and bottom panels, one file each, and the small widgets they share.
+
+pub mod files;
+pub mod jog;
+pub mod obstacles;
+pub mod planner;
+pub mod plots;
+pub mod replay;
+pub mod robot;
+pub mod trajectory;
+
+use egui::{Color32, DragValue, Response, Ui};
+
+pub const ERROR_COLOR: Color32 = Color32::from_rgb(235, 90, 80);
+pub const OK_COLOR: Color32 = Color32::from_rgb(110, 200, 130);
+pub const WARN_COLOR: Color32 = Color32::from_rgb(240, 180, 80);
+
+/// A labelled grid row holding a drag value; returns the new value when the user changed it.
+pub fn drag_row(ui: &mut Ui, label: &str, value: f64, widget: impl FnOnce(&mut f64) -> DragValue<'_>) -> Option<f64> {
+    let name = ui.label(label);
+    let mut v = value;
+    let changed = ui.add(widget(&mut v)).labelled_by(name.id).changed();
+    ui.end_row();
+    (changed && v != value).then_some(v)
+}
+
+/// A button named for assistive technology (and kittest) when its text is only a symbol.
+pub fn named_button(ui: &mut Ui, text: &str, name: &str) -> Response {
+    ui.button(text).on_hover_text(name).accessible_name(name)
+}
+
+/// Numbers as people read them: up to `digits` decimals, trailing zeros dropped.
+pub fn fmt_num(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    if s == "-0" { "0".into() } else { s.into() }
+}

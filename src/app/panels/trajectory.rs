@@ -1,0 +1,45 @@
+//! Trajectory settings: the smoothing method, the joint limits and the control period.
+
+use egui::{ComboBox, DragValue, Grid, Ui};
+
+use super::drag_row;
+use crate::app::state::Model;
+use crate::scene::MIN_DT;
+use crate::traj::Method;
+
+pub fn show(ui: &mut Ui, model: &mut Model) {
+    let t = model.scene.trajectory.clone();
+    Grid::new("trajectory").num_columns(2).show(ui, |ui| {
+        let label = ui.label("Method");
+        let mut method = t.method;
+        ComboBox::from_id_salt("method")
+            .selected_text(method.name())
+            .show_ui(ui, |ui| {
+                for m in Method::ALL {
+                    ui.selectable_value(&mut method, m, m.name());
+                }
+            })
+            .response
+            .labelled_by(label.id);
+        ui.end_row();
+        if method != t.method {
+            model.edit(|s| s.trajectory.method = method);
+        }
+        if let Some(v) = drag_row(ui, "v max (rad/s)", t.v_max, |v| {
+            DragValue::new(v).speed(0.01).range(0.01..=20.0)
+        }) {
+            model.edit(|s| s.trajectory.v_max = v);
+        }
+        if let Some(v) = drag_row(ui, "a max (rad/s²)", t.a_max, |v| {
+            DragValue::new(v).speed(0.01).range(0.01..=100.0)
+        }) {
+            model.edit(|s| s.trajectory.a_max = v);
+        }
+        if let Some(v) = drag_row(ui, "dt (ms)", t.dt * 1e3, |v| {
+            DragValue::new(v).speed(0.1).range(MIN_DT * 1e3..=1000.0).max_decimals(3)
+        }) {
+            model.edit(|s| s.trajectory.dt = v * 1e-3);
+        }
+    });
+    ui.label("Applies at the next Plan (smoothing is part of planning).");
+}

@@ -1,0 +1,208 @@
+//! The window driven headless through egui_kittest and its AccessKit tree, on the software
+//! adapter (lavapipe or llvmpipe) so the 3D view is drawn through the paint callback too.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+use super::replay::Mode;
+use super::{ArmvizApp, Startup};
+use crate::scene::{Goal, Scene, builtin_scene};
+
+fn seed() -> Scene {
+    builtin_scene("seed").expect("the seed scene is built in")
+}
+
+/// The app on `scene` with autosave off, so no test reads or writes the user's state folder.
+fn harness(scene: Scene) -> Harness<'static, ArmvizApp> {
+    Harness::builder()
+        .with_size([1280.0, 800.0])
+        .wgpu()
+        .build_eframe(move |cc| {
+            let startup = Startup { autosave: None, plan_now: false };
+            ArmvizApp::with_startup(cc, scene, None, startup)
+        })
+}
+
+/// Steps until the worker's plan has arrived.
+fn wait_for_plan(h: &mut Harness<'_, ArmvizApp>) {
+    let began = Instant::now();
+    while h.state().model.plan.is_none() {
+        assert!(began.elapsed() < Duration::from_secs(120), "no plan after two minutes");
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    h.step();
+}
+
+/// Presses Plan, waits for the result and stops the auto-play where the tree begins.
+fn plan_and_pause(h: &mut Harness<'_, ArmvizApp>) {
+    h.get_by_label("Plan").click();
+    wait_for_plan(h);
+    h.get_by_label("Pause tree").click();
+    h.run();
+}
+
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("armviz-app-{test}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    dir
+}
+
+#[test]
+fn plan_grows_a_tree_that_the_replay_slider_spans() {
+    let mut h = harness(seed());
+    h.run();
+    assert!(h.state().model.plan.is_none());
+    assert!(h.query_by_label("Iteration").is_none(), "no replay before planning");
+    plan_and_pause(&mut h);
+
+    let plan = h.state().model.plan.as_ref().expect("a plan");
+    assert!(plan.planned().is_some(), "the seed scene plans: {:?}", plan.outcome.as_ref().err());
+    let log = plan.log().expect("a search log");
+    assert!(log.node_count() > 1, "the tree has grown");
+    let iterations = log.iterations();
+    assert_eq!(h.state().replay.mode, Mode::Tree);
+    let slider = h.get_by_label("Iteration").accesskit_node();
+    assert_eq!(slider.min_numeric_value(), Some(0.0));
+    assert_eq!(slider.max_numeric_value(), Some((iterations - 1) as f64));
+}
+
+#[test]
+fn stepping_the_replay_moves_the_marked_node() {
+    let mut h = harness(seed());
+    plan_and_pause(&mut h);
+    let markers = |h: &Harness<'_, ArmvizApp>| h.state().scene_frame().markers;
+    let before = markers(&h);
+    assert_eq!(before.len(), 3, "sample, nearest and new node are marked");
+    let at = h.state().replay.iteration;
+
+    h.get_by_label("step +10").click();
+    h.run();
+    assert_eq!(h.state().replay.iteration, at + 10);
+    let after = markers(&h);
+    assert_ne!(before[2].position, after[2].position, "the new node moved on");
+    assert_ne!(before[0].position, after[0].position, "so did the sample");
+
+    h.get_by_label("step -1").click();
+    h.run();
+    assert_eq!(h.state().replay.iteration, at + 9);
+}
+
+#[test]
+fn editing_a_dh_value_changes_the_tool_readout() {
+    let mut h = harness(seed());
+    h.get_by_label("Robot").click();
+    h.run();
+    let readout = |h: &Harness<'_, ArmvizApp>| h.get_by_label_contains("Tool  x").value().expect("a readout");
+    let before = readout(&h);
+
+    h.get_by_label("joint 3 a").set_text_value_accesskit("0.5");
+    h.run();
+    assert_eq!(h.state().model.scene.robot.links[2].a, 0.5);
+    assert_ne!(readout(&h), before, "FK follows the table");
+
+    // A bad value is flagged and the last valid robot stays.
+    h.get_by_label("joint 3 min").set_text_value_accesskit("200");
+    h.run();
+    assert!(h.query_by_label_contains("lower limit").is_some(), "the limit error is shown");
+    let robot = &h.state().model.scene.robot;
+    assert_eq!(robot.links[2].limits, seed().robot.links[2].limits);
+    assert_eq!(robot.links[2].a, 0.5);
+}
+
+#[test]
+fn jogging_plus_x_moves_the_tool_ten_millimetres() {
+    let mut h = harness(seed());
+    // Away from the wrist singularity of the zero pose.
+    h.state_mut().model.set_q(vec![0.1, -0.4, 0.3, 0.2, 0.7, -0.3]);
+    h.run();
+    let tool = |h: &Harness<'_, ArmvizApp>| {
+        let m = &h.state().model;
+        m.scene.robot.tool_pose(&m.q)
+    };
+    let before = tool(&h);
+    h.get_by_label("+X").click();
+    h.run();
+    let after = tool(&h);
+    let moved = after.translation.vector - before.translation.vector;
+    assert!((moved.x - 0.010).abs() < 1e-6, "moved {moved:?}");
+    assert!(moved.y.abs() < 1e-6 && moved.z.abs() < 1e-6, "moved {moved:?}");
+    assert!((after.rotation.matrix() - before.rotation.matrix()).norm() < 1e-6);
+    assert_eq!(h.state().replay.mode, Mode::Pose);
+}
+
+#[test]
+fn obstacles_are_added_and_removed() {
+    let mut h = harness(seed());
+    h.run();
+    let count = |h: &Harness<'_, ArmvizApp>| h.state().model.scene.obstacles.len();
+    assert_eq!(count(&h), 5);
+
+    h.get_by_label("Add obstacle").click();
+    h.run();
+    assert_eq!(count(&h), 6);
+    assert_eq!(h.state().model.selected, Some(5));
+    assert!(h.query_by_label("centre x (m)").is_some(), "the new obstacle's fields show");
+
+    // Removing an obstacle before the target renumbers the goal.
+    h.get_by_label("remove obstacle 0").click();
+    h.run();
+    assert_eq!(count(&h), 5);
+    assert_eq!(h.state().model.scene.goal, Some(Goal::Target(1)));
+    h.get_by_label("remove obstacle 4").click();
+    h.run();
+    assert_eq!(count(&h), 4);
+    assert!(h.state().model.is_dirty());
+}
+
+#[test]
+fn open_save_open_round_trips_a_scene() {
+    let dir = temp_dir("round-trip");
+    let path = dir.join("edited.toml");
+    let mut h = harness(seed());
+    h.get_by_label("Add obstacle").click();
+    h.state_mut().model.edit(|s| {
+        s.planner.kp = 2.25;
+        s.trajectory.v_max = 0.8;
+    });
+    h.run();
+    let edited = h.state().model.scene.clone();
+
+    h.get_by_label("Path").set_text_value_accesskit(&path.display().to_string());
+    h.get_by_label("Save").click();
+    h.run();
+    assert!(!h.state().model.is_dirty(), "{:?}", h.state().status.as_ref().map(|s| &s.text));
+    // The file stands alone: the library (and so `armviz plan`) loads the same scene.
+    assert_eq!(Scene::load(&path).expect("the saved file loads"), edited);
+
+    h.get_by_label("remove obstacle 5").click();
+    h.run();
+    assert_ne!(h.state().model.scene, edited);
+    h.get_by_label("Open").click();
+    h.run();
+    assert_eq!(h.state().model.scene, edited);
+    assert_eq!(h.state().model.path.as_deref(), Some(path.as_path()));
+    assert!(!h.state().model.is_dirty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn window_snapshot() {
+    let mut h = harness(seed());
+    plan_and_pause(&mut h);
+    for _ in 0..30 {
+        h.get_by_label("step +10").click();
+        h.step();
+    }
+    h.remove_cursor();
+    h.run();
+    // Timings differ run to run.
+    for text in ["planned in", "took "] {
+        let rect = h.get_by_label_contains(text).rect();
+        h.mask(rect);
+    }
+    h.snapshot("app_window");
+}
