@@ -11,7 +11,10 @@ const PUMA560: &str = include_str!("../../assets/robots/puma560.toml");
 pub const BUILTIN_SCENES: &[(&str, &str)] = &[
     ("seed", include_str!("../../assets/scenes/seed.toml")),
     ("narrow", include_str!("../../assets/scenes/narrow.toml")),
-    ("cluttered", include_str!("../../assets/scenes/cluttered.toml")),
+    (
+        "cluttered",
+        include_str!("../../assets/scenes/cluttered.toml"),
+    ),
     ("behind", include_str!("../../assets/scenes/behind.toml")),
     ("wrist", include_str!("../../assets/scenes/wrist.toml")),
     ("shelf", include_str!("../../assets/scenes/shelf.toml")),
