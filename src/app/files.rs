@@ -21,7 +21,12 @@ fn float_list(v: &[f64]) -> Value {
 }
 
 fn table<const N: usize>(entries: [(&str, Value); N]) -> Value {
-    Value::Table(entries.into_iter().map(|(k, v)| (k.to_string(), v)).collect())
+    Value::Table(
+        entries
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
+    )
 }
 
 /// Degrees that convert back to exactly `rad`, so a saved `_deg` key reloads bit for bit.
@@ -60,7 +65,10 @@ pub fn robot_table(robot: &Robot) -> Table {
         .map(|c| {
             table([
                 ("frame", Value::Integer(c.frame as i64)),
-                ("axis", Value::String(["x", "y", "z"][c.axis.index()].to_string())),
+                (
+                    "axis",
+                    Value::String(["x", "y", "z"][c.axis.index()].to_string()),
+                ),
                 ("from", Value::Float(c.from)),
                 ("to", Value::Float(c.to)),
                 ("radius", Value::Float(c.radius)),
@@ -72,7 +80,10 @@ pub fn robot_table(robot: &Robot) -> Table {
     out.insert("convention".into(), Value::String(convention.into()));
     out.insert(
         "base".into(),
-        table([("translation", floats([t.x, t.y, t.z])), ("rpy", floats([roll, pitch, yaw]))]),
+        table([
+            ("translation", floats([t.x, t.y, t.z])),
+            ("rpy", floats([roll, pitch, yaw])),
+        ]),
     );
     out.insert("links".into(), Value::Array(links));
     out.insert("cylinders".into(), Value::Array(cylinders));
@@ -85,7 +96,12 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
     let obstacles = scene
         .obstacles
         .iter()
-        .map(|b| table([("center", floats(b.center)), ("radius", Value::Float(b.radius))]))
+        .map(|b| {
+            table([
+                ("center", floats(b.center)),
+                ("radius", Value::Float(b.radius)),
+            ])
+        })
         .collect();
     let goal = match &scene.goal {
         Some(Goal::Joints(q)) => Some(table([("q", float_list(q))])),
@@ -93,8 +109,13 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
         Some(Goal::Pose(p)) => {
             let t = p.translation.vector;
             let m = p.rotation.matrix();
-            let rows = (0..3).map(|r| floats([m[(r, 0)], m[(r, 1)], m[(r, 2)]])).collect();
-            let pose = table([("position", floats([t.x, t.y, t.z])), ("rotation", Value::Array(rows))]);
+            let rows = (0..3)
+                .map(|r| floats([m[(r, 0)], m[(r, 1)], m[(r, 2)]]))
+                .collect();
+            let pose = table([
+                ("position", floats([t.x, t.y, t.z])),
+                ("rotation", Value::Array(rows)),
+            ]);
             Some(table([("pose", pose)]))
         }
         None => None,
@@ -104,7 +125,10 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
     planner.insert("algorithm".into(), Value::String(p.algorithm.name().into()));
     planner.insert("step_deg".into(), Value::Float(exact_degrees(p.step)));
     planner.insert("kp".into(), Value::Float(p.kp));
-    planner.insert("max_iterations".into(), Value::Integer(p.max_iterations as i64));
+    planner.insert(
+        "max_iterations".into(),
+        Value::Integer(p.max_iterations as i64),
+    );
     planner.insert("seed".into(), Value::Integer(p.seed as i64));
     planner.insert("range_deg".into(), Value::Float(exact_degrees(p.range)));
     if let Some(bias) = p.goal_bias {
@@ -165,7 +189,9 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
 
 /// The trajectory sampled every `dt`: `t, q1..qn, qd1..qdn, qdd1..qddn`.
 pub fn trajectory_csv(trajectory: &PiecewisePoly, dt: f64) -> Result<String, String> {
-    let samples = trajectory.sample(dt).map_err(|e| format!("trajectory: {e}"))?;
+    let samples = trajectory
+        .sample(dt)
+        .map_err(|e| format!("trajectory: {e}"))?;
     let n = trajectory.dof();
     let mut header = vec!["t".to_string()];
     for prefix in ["q", "qd", "qdd"] {
@@ -220,8 +246,13 @@ pub fn plan_json(scene: &Scene, planned: &Planned) -> Result<String, String> {
 
 /// `$XDG_STATE_HOME/armviz/autosave.toml`, else `~/.local/state/armviz/autosave.toml`.
 pub fn default_autosave_path() -> Option<PathBuf> {
-    let non_empty = |key| std::env::var_os(key).filter(|v| !v.is_empty()).map(PathBuf::from);
-    let state = non_empty("XDG_STATE_HOME").or_else(|| non_empty("HOME").map(|h| h.join(".local/state")))?;
+    let non_empty = |key| {
+        std::env::var_os(key)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    let state = non_empty("XDG_STATE_HOME")
+        .or_else(|| non_empty("HOME").map(|h| h.join(".local/state")))?;
     Some(state.join("armviz").join("autosave.toml"))
 }
 

@@ -32,7 +32,13 @@ impl Direction {
 
 /// The tool pose after a step of `linear_m` metres or `angular_rad` radians along `dir`,
 /// expressed in `frame`. Rotations turn about the tool point.
-pub fn stepped_pose(tool: &Pose, dir: Direction, linear_m: f64, angular_rad: f64, frame: JogFrame) -> Pose {
+pub fn stepped_pose(
+    tool: &Pose,
+    dir: Direction,
+    linear_m: f64,
+    angular_rad: f64,
+    frame: JogFrame,
+) -> Pose {
     let sign = if dir.negative { -1.0 } else { 1.0 };
     let mut unit = Vector3::zeros();
     unit[dir.axis % 3] = sign;
@@ -63,7 +69,10 @@ pub fn reach(robot: &Robot, q: &[f64], target: &Pose) -> Result<Vec<f64>, String
         .zip(q)
         .map(|(a, b)| (a - b).abs())
         .enumerate()
-        .fold((0, 0.0), |best, (j, d)| if d > best.1 { (j, d) } else { best });
+        .fold(
+            (0, 0.0),
+            |best, (j, d)| if d > best.1 { (j, d) } else { best },
+        );
     if jump > MAX_JUMP_RAD {
         return Err(format!(
             "refused: joint {} would jump {:.0}° (near a singularity or a limit)",

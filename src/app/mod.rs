@@ -65,7 +65,11 @@ pub fn run(scene: Scene, path: Option<PathBuf>) -> Result<(), String> {
     )
     .map_err(|e| {
         let text = e.to_string().replace('\n', " ");
-        if text.contains("DISPLAY") { NO_DISPLAY.to_string() } else { format!("cannot open the window: {text}") }
+        if text.contains("DISPLAY") {
+            NO_DISPLAY.to_string()
+        } else {
+            format!("cannot open the window: {text}")
+        }
     })
 }
 
@@ -116,7 +120,12 @@ impl ArmvizApp {
         Self::with_startup(cc, scene, path, startup)
     }
 
-    fn with_startup(cc: &eframe::CreationContext, scene: Scene, path: Option<PathBuf>, startup: Startup) -> Self {
+    fn with_startup(
+        cc: &eframe::CreationContext,
+        scene: Scene,
+        path: Option<PathBuf>,
+        startup: Startup,
+    ) -> Self {
         let has_gpu = match &cc.wgpu_render_state {
             Some(render_state) => {
                 viewport::install(render_state);
@@ -139,8 +148,13 @@ impl ArmvizApp {
             viewport: Viewport::new(default_camera()),
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
-            plots: Plots { quantity: panels::plots::Quantity::Position },
-            live: Live { enabled: false, last_ms: None },
+            plots: Plots {
+                quantity: panels::plots::Quantity::Position,
+            },
+            live: Live {
+                enabled: false,
+                last_ms: None,
+            },
             path_text,
             status: None,
             autosave: startup.autosave,
@@ -162,11 +176,17 @@ impl ArmvizApp {
     }
 
     fn info(&mut self, text: impl Into<String>) {
-        self.status = Some(Status { text: text.into(), error: false });
+        self.status = Some(Status {
+            text: text.into(),
+            error: false,
+        });
     }
 
     fn error(&mut self, text: impl Into<String>) {
-        self.status = Some(Status { text: text.into(), error: true });
+        self.status = Some(Status {
+            text: text.into(),
+            error: true,
+        });
     }
 
     /// Plans a copy of the scene on a worker thread.
@@ -184,7 +204,10 @@ impl ArmvizApp {
     /// While an obstacle is dragged: replan if the last live plan fitted the budget, and
     /// always once the drag ends.
     fn live_replan(&mut self, released: bool) {
-        let fits = self.live.last_ms.is_none_or(|ms| ms <= planner::LIVE_BUDGET_MS);
+        let fits = self
+            .live
+            .last_ms
+            .is_none_or(|ms| ms <= planner::LIVE_BUDGET_MS);
         if !self.live.enabled || !(released || fits) {
             return;
         }
@@ -208,7 +231,8 @@ impl ArmvizApp {
                 self.replay.start_trajectory();
             }
         } else {
-            self.replay.start_tree(view.log().map_or(0, |l| l.iterations()));
+            self.replay
+                .start_tree(view.log().map_or(0, |l| l.iterations()));
             match &view.outcome {
                 Ok(_) => self.info(format!("planned in {:.0} ms", view.elapsed_ms)),
                 Err(message) => self.error(format!("planning failed: {message}")),
@@ -276,7 +300,12 @@ impl ArmvizApp {
             (Mode::Tree, Some(p)) => {
                 if let Some(log) = p.log().filter(|l| l.iterations() > 0) {
                     let iteration = self.replay.iteration.min(log.iterations() - 1);
-                    tree = Some(TreeStep { log, geometry: &p.geometry, iteration, mark: true });
+                    tree = Some(TreeStep {
+                        log,
+                        geometry: &p.geometry,
+                        iteration,
+                        mark: true,
+                    });
                     if iteration + 1 == log.iterations() {
                         path = p.planned().map(|x| x.smoothed.waypoints.as_slice());
                     }
@@ -313,12 +342,23 @@ impl ArmvizApp {
             let frame = self.scene_frame();
             self.viewport.paint(ui, rect, frame);
         }
-        let caption = match (self.replay.mode, self.model.plan.as_ref().and_then(|p| p.log())) {
-            (Mode::Tree, Some(log)) => format!("tree growth · iteration {} / {}", self.replay.iteration + 1, log.iterations()),
+        let caption = match (
+            self.replay.mode,
+            self.model.plan.as_ref().and_then(|p| p.log()),
+        ) {
+            (Mode::Tree, Some(log)) => format!(
+                "tree growth · iteration {} / {}",
+                self.replay.iteration + 1,
+                log.iterations()
+            ),
             (Mode::Trajectory, Some(_)) => format!("trajectory · t = {:.2} s", self.replay.t),
             _ => "pendant pose".to_string(),
         };
-        let caption = if self.has_gpu { caption } else { format!("{caption} · no 3D view (no wgpu renderer)") };
+        let caption = if self.has_gpu {
+            caption
+        } else {
+            format!("{caption} · no 3D view (no wgpu renderer)")
+        };
         ui.painter().text(
             rect.left_top() + egui::vec2(10.0, 8.0),
             egui::Align2::LEFT_TOP,
@@ -330,44 +370,59 @@ impl ArmvizApp {
 
     fn scene_panel(&mut self, ui: &mut Ui) {
         ScrollArea::vertical().show(ui, |ui| {
-            CollapsingHeader::new("Robot").default_open(false).show(ui, |ui| {
-                self.robot_editor.show(ui, &mut self.model);
-            });
-            CollapsingHeader::new("Obstacles").default_open(true).show(ui, |ui| {
-                panels::obstacles::show(ui, &mut self.model);
-            });
-            CollapsingHeader::new("Planner").default_open(true).show(ui, |ui| {
-                match planner::show(ui, &mut self.model, self.worker.busy(), &mut self.live) {
-                    Some(planner::Action::Plan) => self.plan(),
-                    Some(planner::Action::Cancel) => {
-                        self.worker.cancel();
-                        self.info("planning cancelled");
+            CollapsingHeader::new("Robot")
+                .default_open(false)
+                .show(ui, |ui| {
+                    self.robot_editor.show(ui, &mut self.model);
+                });
+            CollapsingHeader::new("Obstacles")
+                .default_open(true)
+                .show(ui, |ui| {
+                    panels::obstacles::show(ui, &mut self.model);
+                });
+            CollapsingHeader::new("Planner")
+                .default_open(true)
+                .show(ui, |ui| {
+                    match planner::show(ui, &mut self.model, self.worker.busy(), &mut self.live) {
+                        Some(planner::Action::Plan) => self.plan(),
+                        Some(planner::Action::Cancel) => {
+                            self.worker.cancel();
+                            self.info("planning cancelled");
+                        }
+                        None => {}
                     }
-                    None => {}
-                }
-            });
-            CollapsingHeader::new("Trajectory").default_open(false).show(ui, |ui| {
-                panels::trajectory::show(ui, &mut self.model);
-            });
+                });
+            CollapsingHeader::new("Trajectory")
+                .default_open(false)
+                .show(ui, |ui| {
+                    panels::trajectory::show(ui, &mut self.model);
+                });
         });
     }
 
     fn motion_panel(&mut self, ui: &mut Ui) {
         ScrollArea::vertical().show(ui, |ui| {
-            CollapsingHeader::new("Replay").default_open(true).show(ui, |ui| {
-                panels::replay::show(ui, &mut self.replay, self.model.plan.as_ref());
-            });
-            CollapsingHeader::new("Jog").default_open(true).show(ui, |ui| {
-                self.pendant.show(ui, &mut self.model, &mut self.replay);
-            });
+            CollapsingHeader::new("Replay")
+                .default_open(true)
+                .show(ui, |ui| {
+                    panels::replay::show(ui, &mut self.replay, self.model.plan.as_ref());
+                });
+            CollapsingHeader::new("Jog")
+                .default_open(true)
+                .show(ui, |ui| {
+                    self.pendant.show(ui, &mut self.model, &mut self.replay);
+                });
         });
     }
 
     fn modals(&mut self, ctx: &egui::Context) {
         if let Some(path) = self.recover.clone() {
-            Modal::new(Id::new("recover autosave")).show(ctx, |ui| {
+            Modal::new(Id::unique("recover autosave")).show(ctx, |ui| {
                 ui.heading("Recover unsaved changes?");
-                ui.label(format!("An autosave from an earlier session is newer than the scene:\n{}", path.display()));
+                ui.label(format!(
+                    "An autosave from an earlier session is newer than the scene:\n{}",
+                    path.display()
+                ));
                 ui.horizontal(|ui| {
                     if ui.button("Recover autosave").clicked() {
                         self.recover = None;
@@ -388,7 +443,7 @@ impl ArmvizApp {
             });
         }
         if self.confirm_quit {
-            Modal::new(Id::new("confirm quit")).show(ctx, |ui| {
+            Modal::new(Id::unique("confirm quit")).show(ctx, |ui| {
                 ui.heading("Unsaved changes");
                 ui.label("The scene has changes that are not saved.");
                 ui.horizontal(|ui| {
@@ -420,13 +475,18 @@ impl eframe::App for ArmvizApp {
         self.receive_plan();
         self.animate(&ctx);
         self.autosave_tick(&ctx);
-        if ctx.input(|i| i.viewport().close_requested()) && self.model.is_dirty() && !self.quit_confirmed {
+        if ctx.input(|i| i.viewport().close_requested())
+            && self.model.is_dirty()
+            && !self.quit_confirmed
+        {
             ctx.send_viewport_cmd(ViewportCommand::CancelClose);
             self.confirm_quit = true;
         }
         self.update_title(&ctx);
 
-        Panel::top("file bar").show(ui, |ui| panels::files::bar(ui, self, frame.wgpu_render_state()));
+        Panel::top("file bar").show(ui, |ui| {
+            panels::files::bar(ui, self, frame.wgpu_render_state())
+        });
         Panel::left("scene panel")
             .resizable(true)
             .default_size(390.0)

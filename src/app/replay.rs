@@ -55,7 +55,9 @@ impl Replay {
         self.mode = Mode::Tree;
         self.iteration = 0;
         self.carry = 0.0;
-        self.rate = (iterations as f64 / AUTO_TREE_SECONDS).clamp(10.0, 10_000.0).round();
+        self.rate = (iterations as f64 / AUTO_TREE_SECONDS)
+            .clamp(10.0, 10_000.0)
+            .round();
         self.tree_playing = true;
         self.then_trajectory = true;
         self.t = 0.0;

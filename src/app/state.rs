@@ -83,7 +83,9 @@ impl Model {
 
     /// True when the scene changed after the shown plan was requested.
     pub fn plan_outdated(&self) -> bool {
-        self.plan.as_ref().is_some_and(|p| p.revision != self.revision)
+        self.plan
+            .as_ref()
+            .is_some_and(|p| p.revision != self.revision)
     }
 
     /// Moves the pendant, clamped into the joint limits.
@@ -94,18 +96,23 @@ impl Model {
     /// Installs an edited robot unless the start or a joint goal falls outside its limits.
     pub fn set_robot(&mut self, robot: Robot) -> Result<(), String> {
         let outside = |what: &str, q: &[f64]| {
-            robot.links.iter().zip(q).enumerate().find_map(|(j, (link, v))| {
-                let [lo, hi] = link.limits;
-                (*v < lo || *v > hi).then(|| {
-                    format!(
-                        "{what} joint {} = {:.1}° is outside the new limits [{:.1}°, {:.1}°]",
-                        j + 1,
-                        v.to_degrees(),
-                        lo.to_degrees(),
-                        hi.to_degrees()
-                    )
+            robot
+                .links
+                .iter()
+                .zip(q)
+                .enumerate()
+                .find_map(|(j, (link, v))| {
+                    let [lo, hi] = link.limits;
+                    (*v < lo || *v > hi).then(|| {
+                        format!(
+                            "{what} joint {} = {:.1}° is outside the new limits [{:.1}°, {:.1}°]",
+                            j + 1,
+                            v.to_degrees(),
+                            lo.to_degrees(),
+                            hi.to_degrees()
+                        )
+                    })
                 })
-            })
         };
         if let Some(message) = outside("start", &self.scene.start) {
             return Err(message);
@@ -179,7 +186,7 @@ pub struct PlanView {
     pub revision: u64,
     pub outcome: Result<Planned, String>,
     /// The search of a failed run, still worth replaying (e.g. an exhausted budget).
-    pub failed_search: Option<SearchResult>,
+    pub failed_search: Option<Box<SearchResult>>,
     pub geometry: TreeGeometry,
     /// Tool-point positions along the trajectory.
     pub trail: Vec<Vec3>,
@@ -198,7 +205,7 @@ impl PlanView {
         let result = scene.plan();
         let (outcome, failed_search) = match result {
             Ok(planned) => (Ok(planned), None),
-            Err((failure, search)) => (Err(failure.describe(scene)), search),
+            Err(e) => (Err(e.failure.describe(scene)), e.search),
         };
         let log = match (&outcome, &failed_search) {
             (Ok(p), _) => Some(&p.search.log),
@@ -214,7 +221,9 @@ impl PlanView {
                 let trail = (0..=TRAIL_POINTS)
                     .map(|i| tool_point(&scene.robot, &traj.eval(at(i, TRAIL_POINTS)).q))
                     .collect();
-                let curves = (0..=CURVE_POINTS).map(|i| traj.eval(at(i, CURVE_POINTS))).collect();
+                let curves = (0..=CURVE_POINTS)
+                    .map(|i| traj.eval(at(i, CURVE_POINTS)))
+                    .collect();
                 (trail, curves)
             }
             Err(_) => (Vec::new(), Vec::new()),

@@ -4,8 +4,9 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 
 use super::replay::Mode;
 use super::{ArmvizApp, Startup};
@@ -21,7 +22,10 @@ fn harness(scene: Scene) -> Harness<'static, ArmvizApp> {
         .with_size([1280.0, 800.0])
         .wgpu()
         .build_eframe(move |cc| {
-            let startup = Startup { autosave: None, plan_now: false };
+            let startup = Startup {
+                autosave: None,
+                plan_now: false,
+            };
             ArmvizApp::with_startup(cc, scene, None, startup)
         })
 }
@@ -30,7 +34,10 @@ fn harness(scene: Scene) -> Harness<'static, ArmvizApp> {
 fn wait_for_plan(h: &mut Harness<'_, ArmvizApp>) {
     let began = Instant::now();
     while h.state().model.plan.is_none() {
-        assert!(began.elapsed() < Duration::from_secs(120), "no plan after two minutes");
+        assert!(
+            began.elapsed() < Duration::from_secs(120),
+            "no plan after two minutes"
+        );
         std::thread::sleep(Duration::from_millis(10));
         h.step();
     }
@@ -56,16 +63,25 @@ fn plan_grows_a_tree_that_the_replay_slider_spans() {
     let mut h = harness(seed());
     h.run();
     assert!(h.state().model.plan.is_none());
-    assert!(h.query_by_label("Iteration").is_none(), "no replay before planning");
+    assert!(
+        h.query_by_label("Iteration").is_none(),
+        "no replay before planning"
+    );
     plan_and_pause(&mut h);
 
     let plan = h.state().model.plan.as_ref().expect("a plan");
-    assert!(plan.planned().is_some(), "the seed scene plans: {:?}", plan.outcome.as_ref().err());
+    assert!(
+        plan.planned().is_some(),
+        "the seed scene plans: {:?}",
+        plan.outcome.as_ref().err()
+    );
     let log = plan.log().expect("a search log");
     assert!(log.node_count() > 1, "the tree has grown");
     let iterations = log.iterations();
     assert_eq!(h.state().replay.mode, Mode::Tree);
-    let slider = h.get_by_label("Iteration").accesskit_node();
+    let slider = h
+        .get_by_role_and_label(Role::Slider, "Iteration")
+        .accesskit_node();
     assert_eq!(slider.min_numeric_value(), Some(0.0));
     assert_eq!(slider.max_numeric_value(), Some((iterations - 1) as f64));
 }
@@ -83,7 +99,10 @@ fn stepping_the_replay_moves_the_marked_node() {
     h.run();
     assert_eq!(h.state().replay.iteration, at + 10);
     let after = markers(&h);
-    assert_ne!(before[2].position, after[2].position, "the new node moved on");
+    assert_ne!(
+        before[2].position, after[2].position,
+        "the new node moved on"
+    );
     assert_ne!(before[0].position, after[0].position, "so did the sample");
 
     h.get_by_label("step -1").click();
@@ -96,7 +115,11 @@ fn editing_a_dh_value_changes_the_tool_readout() {
     let mut h = harness(seed());
     h.get_by_label("Robot").click();
     h.run();
-    let readout = |h: &Harness<'_, ArmvizApp>| h.get_by_label_contains("Tool  x").value().expect("a readout");
+    let readout = |h: &Harness<'_, ArmvizApp>| {
+        h.get_by_label_contains("Tool  x")
+            .value()
+            .expect("a readout")
+    };
     let before = readout(&h);
 
     h.get_by_label("joint 3 a").set_text_value_accesskit("0.5");
@@ -105,9 +128,13 @@ fn editing_a_dh_value_changes_the_tool_readout() {
     assert_ne!(readout(&h), before, "FK follows the table");
 
     // A bad value is flagged and the last valid robot stays.
-    h.get_by_label("joint 3 min").set_text_value_accesskit("200");
+    h.get_by_label("joint 3 min")
+        .set_text_value_accesskit("200");
     h.run();
-    assert!(h.query_by_label_contains("lower limit").is_some(), "the limit error is shown");
+    assert!(
+        h.query_by_label_contains("lower limit").is_some(),
+        "the limit error is shown"
+    );
     let robot = &h.state().model.scene.robot;
     assert_eq!(robot.links[2].limits, seed().robot.links[2].limits);
     assert_eq!(robot.links[2].a, 0.5);
@@ -117,7 +144,9 @@ fn editing_a_dh_value_changes_the_tool_readout() {
 fn jogging_plus_x_moves_the_tool_ten_millimetres() {
     let mut h = harness(seed());
     // Away from the wrist singularity of the zero pose.
-    h.state_mut().model.set_q(vec![0.1, -0.4, 0.3, 0.2, 0.7, -0.3]);
+    h.state_mut()
+        .model
+        .set_q(vec![0.1, -0.4, 0.3, 0.2, 0.7, -0.3]);
     h.run();
     let tool = |h: &Harness<'_, ArmvizApp>| {
         let m = &h.state().model;
@@ -129,7 +158,10 @@ fn jogging_plus_x_moves_the_tool_ten_millimetres() {
     let after = tool(&h);
     let moved = after.translation.vector - before.translation.vector;
     assert!((moved.x - 0.010).abs() < 1e-6, "moved {moved:?}");
-    assert!(moved.y.abs() < 1e-6 && moved.z.abs() < 1e-6, "moved {moved:?}");
+    assert!(
+        moved.y.abs() < 1e-6 && moved.z.abs() < 1e-6,
+        "moved {moved:?}"
+    );
     assert!((after.rotation.matrix() - before.rotation.matrix()).norm() < 1e-6);
     assert_eq!(h.state().replay.mode, Mode::Pose);
 }
@@ -145,7 +177,10 @@ fn obstacles_are_added_and_removed() {
     h.run();
     assert_eq!(count(&h), 6);
     assert_eq!(h.state().model.selected, Some(5));
-    assert!(h.query_by_label("centre x (m)").is_some(), "the new obstacle's fields show");
+    assert!(
+        h.query_by_label("centre x (m)").is_some(),
+        "the new obstacle's fields show"
+    );
 
     // Removing an obstacle before the target renumbers the goal.
     h.get_by_label("remove obstacle 0").click();
@@ -171,10 +206,15 @@ fn open_save_open_round_trips_a_scene() {
     h.run();
     let edited = h.state().model.scene.clone();
 
-    h.get_by_label("Path").set_text_value_accesskit(&path.display().to_string());
+    h.get_by_label("Path")
+        .set_text_value_accesskit(&path.display().to_string());
     h.get_by_label("Save").click();
     h.run();
-    assert!(!h.state().model.is_dirty(), "{:?}", h.state().status.as_ref().map(|s| &s.text));
+    assert!(
+        !h.state().model.is_dirty(),
+        "{:?}",
+        h.state().status.as_ref().map(|s| &s.text)
+    );
     // The file stands alone: the library (and so `armviz plan`) loads the same scene.
     assert_eq!(Scene::load(&path).expect("the saved file loads"), edited);
 

@@ -30,12 +30,16 @@ pub fn install(render_state: &egui_wgpu::RenderState) {
     let target = SceneTarget::new(device, &renderer, 1, 1);
     let blit = BlitPipeline::new(device, SCENE_COLOR_FORMAT, render_state.target_format);
     let blit_source = blit.bind_group(device, target.view());
-    render_state.renderer.write().callback_resources.insert(Resources {
-        renderer,
-        target,
-        blit,
-        blit_source,
-    });
+    render_state
+        .renderer
+        .write()
+        .callback_resources
+        .insert(Resources {
+            renderer,
+            target,
+            blit,
+            blit_source,
+        });
 }
 
 /// The viewport's last rendered image, as shown (its size in pixels).
@@ -73,7 +77,10 @@ impl egui_wgpu::CallbackTrait for Paint {
         // Rounded like egui's own viewport for the callback, so the blit is 1:1.
         let ppp = screen.pixels_per_point;
         let px = |a: f32, b: f32| ((b * ppp).round() - (a * ppp).round()).max(1.0) as u32;
-        let size = [px(self.rect.min.x, self.rect.max.x), px(self.rect.min.y, self.rect.max.y)];
+        let size = [
+            px(self.rect.min.x, self.rect.max.x),
+            px(self.rect.min.y, self.rect.max.y),
+        ];
         if r.target.resize(device, &r.renderer, size[0], size[1]) {
             r.blit_source = r.blit.bind_group(device, r.target.view());
         }
@@ -150,13 +157,25 @@ impl Viewport {
             && let Some(c) = center(model, k)
         {
             model.selected = Some(k);
-            self.grab = Some(Grab { obstacle: k, center: c, press, axis: None });
+            self.grab = Some(Grab {
+                obstacle: k,
+                center: c,
+                press,
+                axis: None,
+            });
         }
         let shift = ui.input(|i| i.modifiers.shift);
         if let Some(grab) = &mut self.grab {
             if response.dragged_by(PointerButton::Primary)
                 && let Some(now) = response.interact_pointer_pos()
-                && let Some(c) = drag_target(&self.camera, grab, local(grab.press), local(now), size, shift)
+                && let Some(c) = drag_target(
+                    &self.camera,
+                    grab,
+                    local(grab.press),
+                    local(now),
+                    size,
+                    shift,
+                )
                 && c.is_finite()
             {
                 let k = grab.obstacle;
@@ -173,7 +192,9 @@ impl Viewport {
             let d = response.drag_delta();
             self.camera.orbit(-d.x * 0.008, d.y * 0.008);
         }
-        if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Middle) {
+        if response.dragged_by(PointerButton::Secondary)
+            || response.dragged_by(PointerButton::Middle)
+        {
             let d = response.drag_delta();
             self.camera.pan(d.x, d.y, size);
         }
@@ -187,7 +208,10 @@ impl Viewport {
     /// Queues the frame for drawing in `rect`, with the mouse help in a corner.
     pub fn paint(&self, ui: &mut Ui, rect: Rect, frame: Frame) {
         let painter = ui.painter_at(rect);
-        painter.add(egui_wgpu::Callback::new_paint_callback(rect, Paint { frame, rect }));
+        painter.add(egui_wgpu::Callback::new_paint_callback(
+            rect,
+            Paint { frame, rect },
+        ));
         painter.text(
             rect.left_bottom() + egui::vec2(10.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
@@ -206,7 +230,11 @@ impl Viewport {
             .iter()
             .enumerate()
             .filter_map(|(k, ball)| {
-                let c = Vec3::new(ball.center[0] as f32, ball.center[1] as f32, ball.center[2] as f32);
+                let c = Vec3::new(
+                    ball.center[0] as f32,
+                    ball.center[1] as f32,
+                    ball.center[2] as f32,
+                );
                 ray_sphere(origin, dir, c, ball.radius as f32).map(|t| (k, t))
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))

@@ -23,6 +23,16 @@ pub enum Obstacle {
     Ball(Ball),
 }
 
+impl Obstacle {
+    /// A sphere enclosing the obstacle, for cheap lower bounds on distances.
+    #[inline]
+    pub fn bounding_sphere(&self) -> (Point3<f64>, f64) {
+        match self {
+            Obstacle::Ball(ball) => (ball.center_point(), ball.radius),
+        }
+    }
+}
+
 /// A solid finite cylinder in world space: the disc centres `base` and `base + axis * length`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PosedCylinder {
@@ -31,4 +41,13 @@ pub struct PosedCylinder {
     pub axis: Vector3<f64>,
     pub length: f64,
     pub radius: f64,
+}
+
+impl PosedCylinder {
+    /// Centre and radius of the smallest sphere enclosing the cylinder.
+    #[inline]
+    pub fn bounding_sphere(&self) -> (Point3<f64>, f64) {
+        let half = 0.5 * self.length;
+        (self.base + self.axis * half, half.hypot(self.radius))
+    }
 }

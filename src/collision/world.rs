@@ -142,6 +142,9 @@ impl CollisionWorld {
 
     /// Per-cylinder smallest distance to any active obstacle minus the clearance, written to
     /// `margins` (one per cylinder). Returns the smallest margin and its pair.
+    ///
+    /// Pairs whose bounding spheres are already farther apart than the cylinder's best so
+    /// far are skipped without the exact distance; the result is the same exact minimum.
     pub fn cylinder_margins(
         &self,
         q: &[f64],
@@ -151,19 +154,29 @@ impl CollisionWorld {
         let cylinders = self.pose_cylinders(q, scratch);
         let mut worst: Option<PairDistance> = None;
         for (k, (cylinder, margin)) in cylinders.iter().zip(margins.iter_mut()).enumerate() {
-            *margin = f64::INFINITY;
+            let (centre, reach) = cylinder.bounding_sphere();
+            let mut best = f64::INFINITY;
+            let mut best_obstacle = usize::MAX;
             for &j in &self.active {
-                let d = cylinder_obstacle_distance(cylinder, &self.obstacles[j]) - self.clearance;
-                if d < *margin {
-                    *margin = d;
-                    if worst.is_none_or(|w| d < w.distance) {
-                        worst = Some(PairDistance {
-                            cylinder: k,
-                            obstacle: j,
-                            distance: d,
-                        });
-                    }
+                let obstacle = &self.obstacles[j];
+                let (c, r) = obstacle.bounding_sphere();
+                let bound = best + reach + r;
+                if bound < f64::INFINITY && (c - centre).norm_squared() >= bound * bound {
+                    continue;
                 }
+                let d = cylinder_obstacle_distance(cylinder, obstacle);
+                if d < best {
+                    best = d;
+                    best_obstacle = j;
+                }
+            }
+            *margin = best - self.clearance;
+            if best_obstacle != usize::MAX && worst.is_none_or(|w| *margin < w.distance) {
+                worst = Some(PairDistance {
+                    cylinder: k,
+                    obstacle: best_obstacle,
+                    distance: *margin,
+                });
             }
         }
         worst
@@ -172,10 +185,15 @@ impl CollisionWorld {
     /// True when no cylinder comes closer than the clearance to an active obstacle.
     pub fn is_free(&self, q: &[f64], scratch: &mut Scratch) -> bool {
         let cylinders = self.pose_cylinders(q, scratch);
-        cylinders.iter().all(|c| {
-            self.active
-                .iter()
-                .all(|&j| cylinder_obstacle_distance(c, &self.obstacles[j]) >= self.clearance)
+        cylinders.iter().all(|cylinder| {
+            let (centre, reach) = cylinder.bounding_sphere();
+            self.active.iter().all(|&j| {
+                let obstacle = &self.obstacles[j];
+                let (c, r) = obstacle.bounding_sphere();
+                let bound = reach + r + self.clearance;
+                (c - centre).norm_squared() >= bound * bound
+                    || cylinder_obstacle_distance(cylinder, obstacle) >= self.clearance
+            })
         })
     }
 

@@ -125,7 +125,12 @@ impl Robot {
 
     /// World pose of the last frame (the tool point is its origin).
     pub fn tool_pose(&self, q: &[f64]) -> Pose {
-        self.fk(q).last().copied().unwrap_or(self.base)
+        self.links
+            .iter()
+            .zip(q)
+            .fold(self.base, |pose, (link, &qi)| {
+                pose * link_transform(self.convention, link, qi + link.offset)
+            })
     }
 
     /// World pose of joint `i`'s rotation axis (0-based): the axis is this frame's z.

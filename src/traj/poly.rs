@@ -8,6 +8,11 @@ use super::{TrajError, bernstein};
 /// samples for 6 joints); a smaller `dt` is an error rather than an out-of-memory abort.
 pub const MAX_SAMPLES: usize = 1_000_000;
 
+/// The most joint values [`PiecewisePoly::sample`] produces (samples × joints): 10^6 samples
+/// of 6 joints. Requests are not bounded in joints, so without it a 4 KB request of 1000
+/// joints could ask for 32 GB of samples.
+pub const MAX_SAMPLE_VALUES: usize = 6 * MAX_SAMPLES;
+
 /// Sub-intervals per piece used by [`PiecewisePoly::derivative_bound`].
 const BOUND_PIECES: usize = 16;
 
@@ -180,12 +185,19 @@ impl PiecewisePoly {
         }
     }
 
-    /// Samples every `dt` from 0 to T, the last one at T exactly (see [`sample_times`]).
+    /// Samples every `dt` from 0 to T, the last one at T exactly (see [`sample_times`]); at
+    /// most [`MAX_SAMPLES`] samples and [`MAX_SAMPLE_VALUES`] joint values.
     pub fn sample(&self, dt: f64) -> Result<Vec<Sample>, TrajError> {
-        Ok(sample_times(self.duration(), dt)?
-            .into_iter()
-            .map(|t| self.eval(t))
-            .collect())
+        let times = sample_times(self.duration(), dt)?;
+        let max = MAX_SAMPLES.min(MAX_SAMPLE_VALUES / self.dof.max(1));
+        if times.len() > max {
+            return Err(TrajError::TooManySamples {
+                dt,
+                duration: self.duration(),
+                max,
+            });
+        }
+        Ok(times.into_iter().map(|t| self.eval(t)).collect())
     }
 
     /// A guaranteed upper bound, per joint, of `max |d^order q / dt^order|` over [0, T].

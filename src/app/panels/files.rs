@@ -23,13 +23,28 @@ pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::Re
         }
         ui.separator();
         ui.label("Export");
-        if ui.button("CSV").on_hover_text("trajectory: t, q, qd, qdd").accessible_name("Export CSV").clicked() {
+        if ui
+            .button("CSV")
+            .on_hover_text("trajectory: t, q, qd, qdd")
+            .accessible_name("Export CSV")
+            .clicked()
+        {
             export_csv(app);
         }
-        if ui.button("JSON").on_hover_text("the plan, as `armviz plan` writes it").accessible_name("Export JSON").clicked() {
+        if ui
+            .button("JSON")
+            .on_hover_text("the plan, as `armviz plan` writes it")
+            .accessible_name("Export JSON")
+            .clicked()
+        {
             export_json(app);
         }
-        if ui.button("PNG").on_hover_text("the 3D view as shown").accessible_name("Save PNG").clicked() {
+        if ui
+            .button("PNG")
+            .on_hover_text("the 3D view as shown")
+            .accessible_name("Save PNG")
+            .clicked()
+        {
             save_png(app, render_state);
         }
         ui.separator();
@@ -78,7 +93,8 @@ pub fn open(app: &mut ArmvizApp) -> bool {
         let scene = files::open_scene(&path)?;
         let name = scene.name.clone();
         app.worker.cancel();
-        app.model.replace(scene, path.exists().then_some(path.clone()), false);
+        app.model
+            .replace(scene, path.exists().then_some(path.clone()), false);
         app.replay = Default::default();
         Ok(format!("opened {} (scene `{name}`)", path.display()))
     });
@@ -98,8 +114,14 @@ pub fn save(app: &mut ArmvizApp) -> bool {
 
 fn export_csv(app: &mut ArmvizApp) {
     let result = export_path(app, "csv").and_then(|path| {
-        let planned = app.model.plan.as_ref().and_then(|p| p.planned()).ok_or("plan first: there is no trajectory")?;
-        let csv = files::trajectory_csv(&planned.smoothed.trajectory, app.model.scene.trajectory.dt)?;
+        let planned = app
+            .model
+            .plan
+            .as_ref()
+            .and_then(|p| p.planned())
+            .ok_or("plan first: there is no trajectory")?;
+        let csv =
+            files::trajectory_csv(&planned.smoothed.trajectory, app.model.scene.trajectory.dt)?;
         files::write_atomically(&path, csv.as_bytes())?;
         Ok(format!("wrote {}", path.display()))
     });
@@ -108,7 +130,12 @@ fn export_csv(app: &mut ArmvizApp) {
 
 fn export_json(app: &mut ArmvizApp) {
     let result = export_path(app, "json").and_then(|path| {
-        let planned = app.model.plan.as_ref().and_then(|p| p.planned()).ok_or("plan first: there is no plan")?;
+        let planned = app
+            .model
+            .plan
+            .as_ref()
+            .and_then(|p| p.planned())
+            .ok_or("plan first: there is no plan")?;
         let json = files::plan_json(&app.model.scene, planned)?;
         files::write_atomically(&path, (json + "\n").as_bytes())?;
         Ok(format!("wrote {}", path.display()))
@@ -120,8 +147,15 @@ fn save_png(app: &mut ArmvizApp, render_state: Option<&egui_wgpu::RenderState>) 
     let result = export_path(app, "png").and_then(|path| {
         let render_state = render_state.ok_or("no wgpu renderer: nothing to save")?;
         let image = viewport::read_back(render_state)?;
-        image.save(&path).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-        Ok(format!("wrote {} ({}×{})", path.display(), image.width(), image.height()))
+        image
+            .save(&path)
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+        Ok(format!(
+            "wrote {} ({}×{})",
+            path.display(),
+            image.width(),
+            image.height()
+        ))
     });
     report(app, result);
 }

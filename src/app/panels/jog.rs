@@ -44,7 +44,9 @@ impl Pendant {
                 let slider = Slider::new(&mut deg, lo.to_degrees()..=hi.to_degrees())
                     .text(format!("q{}", j + 1))
                     .suffix("°")
-                    .fixed_decimals(1);
+                    .fixed_decimals(1)
+                    // Clamping rounds to the shown decimals: only edits may move the arm.
+                    .clamping(egui::SliderClamping::Edits);
                 if ui.add(slider).changed() {
                     moved = Some((j, deg.to_radians()));
                 }
@@ -62,8 +64,12 @@ impl Pendant {
         }
         ui.horizontal(|ui| {
             let label = ui.label("Joint step");
-            ui.add(DragValue::new(&mut self.joint_step_deg).range(0.01..=45.0).suffix("°"))
-                .labelled_by(label.id);
+            ui.add(
+                DragValue::new(&mut self.joint_step_deg)
+                    .range(0.01..=45.0)
+                    .suffix("°"),
+            )
+            .labelled_by(label.id);
         });
 
         ui.separator();
@@ -74,23 +80,36 @@ impl Pendant {
         });
         ui.horizontal(|ui| {
             let label = ui.label("Step");
-            ui.add(DragValue::new(&mut self.linear_mm).range(0.01..=200.0).suffix(" mm"))
-                .labelled_by(label.id);
-            ui.add(DragValue::new(&mut self.angular_deg).range(0.01..=45.0).suffix("°"))
-                .accessible_name("rotation step");
+            ui.add(
+                DragValue::new(&mut self.linear_mm)
+                    .range(0.01..=200.0)
+                    .suffix(" mm"),
+            )
+            .labelled_by(label.id);
+            ui.add(
+                DragValue::new(&mut self.angular_deg)
+                    .range(0.01..=45.0)
+                    .suffix("°"),
+            )
+            .accessible_name("rotation step");
         });
         let mut pressed = None;
-        Grid::new("cartesian jog").spacing([4.0, 4.0]).show(ui, |ui| {
-            for negative in [true, false] {
-                for axis in 0..6 {
-                    let dir = Direction { axis, negative };
-                    if ui.add_sized([40.0, 22.0], egui::Button::new(dir.label())).clicked() {
-                        pressed = Some(dir);
+        Grid::new("cartesian jog")
+            .spacing([4.0, 4.0])
+            .show(ui, |ui| {
+                for negative in [true, false] {
+                    for axis in 0..6 {
+                        let dir = Direction { axis, negative };
+                        if ui
+                            .add_sized([40.0, 22.0], egui::Button::new(dir.label()))
+                            .clicked()
+                        {
+                            pressed = Some(dir);
+                        }
                     }
+                    ui.end_row();
                 }
-                ui.end_row();
-            }
-        });
+            });
         if let Some(dir) = pressed {
             self.step(model, dir);
             replay.mode = Mode::Pose;
@@ -103,9 +122,15 @@ impl Pendant {
         let tool = model.scene.robot.tool_pose(&model.q);
         let p = tool.translation.vector * 1e3;
         let rpy = rpy_deg(&tool);
-        ui.label(RichText::new(format!("Tool  x {:.1}  y {:.1}  z {:.1} mm", p.x, p.y, p.z)).monospace());
         ui.label(
-            RichText::new(format!("RPY   {:.1}  {:.1}  {:.1} °", rpy[0], rpy[1], rpy[2])).monospace(),
+            RichText::new(format!("Tool  x {:.1}  y {:.1}  z {:.1} mm", p.x, p.y, p.z)).monospace(),
+        );
+        ui.label(
+            RichText::new(format!(
+                "RPY   {:.1}  {:.1}  {:.1} °",
+                rpy[0], rpy[1], rpy[2]
+            ))
+            .monospace(),
         );
         ui.horizontal(|ui| {
             if ui.button("Set as start").clicked() {
@@ -142,7 +167,13 @@ impl Pendant {
     fn step(&mut self, model: &mut Model, dir: Direction) {
         let robot = &model.scene.robot;
         let tool = robot.tool_pose(&model.q);
-        let target = stepped_pose(&tool, dir, self.linear_mm * 1e-3, self.angular_deg.to_radians(), self.frame);
+        let target = stepped_pose(
+            &tool,
+            dir,
+            self.linear_mm * 1e-3,
+            self.angular_deg.to_radians(),
+            self.frame,
+        );
         match reach(robot, &model.q, &target) {
             Ok(q) => {
                 model.q = q;

@@ -16,10 +16,19 @@ pub const OK_COLOR: Color32 = Color32::from_rgb(110, 200, 130);
 pub const WARN_COLOR: Color32 = Color32::from_rgb(240, 180, 80);
 
 /// A labelled grid row holding a drag value; returns the new value when the user changed it.
-pub fn drag_row(ui: &mut Ui, label: &str, value: f64, widget: impl FnOnce(&mut f64) -> DragValue<'_>) -> Option<f64> {
+pub fn drag_row(
+    ui: &mut Ui,
+    label: &str,
+    value: f64,
+    widget: impl FnOnce(&mut f64) -> DragValue<'_>,
+) -> Option<f64> {
     let name = ui.label(label);
     let mut v = value;
-    let changed = ui.add(widget(&mut v)).labelled_by(name.id).changed();
+    // Values from a file outside the widget's range are shown as they are, not clamped.
+    let changed = ui
+        .add(widget(&mut v).clamp_existing_to_range(false))
+        .labelled_by(name.id)
+        .changed();
     ui.end_row();
     (changed && v != value).then_some(v)
 }
@@ -32,6 +41,10 @@ pub fn named_button(ui: &mut Ui, text: &str, name: &str) -> Response {
 /// Numbers as people read them: up to `digits` decimals, trailing zeros dropped.
 pub fn fmt_num(v: f64, digits: usize) -> String {
     let s = format!("{v:.digits$}");
-    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.') } else { &s };
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
     if s == "-0" { "0".into() } else { s.into() }
 }

@@ -13,36 +13,42 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
         Some(Goal::Target(k)) => Some(k),
         _ => None,
     };
-    Grid::new("obstacle list").striped(true).spacing([6.0, 2.0]).show(ui, |ui| {
-        for (k, ball) in model.scene.obstacles.iter().enumerate() {
-            let c = ball.center;
-            let text = format!(
-                "#{k}  ({}, {}, {})  r {}",
-                fmt_num(c[0], 3),
-                fmt_num(c[1], 3),
-                fmt_num(c[2], 3),
-                fmt_num(ball.radius, 3)
-            );
-            let selected = model.selected == Some(k);
-            if ui.selectable_label(selected, RichText::new(text).monospace()).clicked() {
-                model.selected = if selected { None } else { Some(k) };
+    Grid::new("obstacle list")
+        .striped(true)
+        .spacing([6.0, 2.0])
+        .show(ui, |ui| {
+            for (k, ball) in model.scene.obstacles.iter().enumerate() {
+                let c = ball.center;
+                let text = format!(
+                    "#{k}  ({}, {}, {})  r {}",
+                    fmt_num(c[0], 3),
+                    fmt_num(c[1], 3),
+                    fmt_num(c[2], 3),
+                    fmt_num(ball.radius, 3)
+                );
+                let selected = model.selected == Some(k);
+                if ui
+                    .selectable_label(selected, RichText::new(text).monospace())
+                    .clicked()
+                {
+                    model.selected = if selected { None } else { Some(k) };
+                }
+                let is_target = current_target == Some(k);
+                if ui
+                    .radio(is_target, "")
+                    .on_hover_text("goal: touch this obstacle")
+                    .accessible_name(format!("target obstacle {k}"))
+                    .clicked()
+                    && !is_target
+                {
+                    target = Some(k);
+                }
+                if named_button(ui, "×", &format!("remove obstacle {k}")).clicked() {
+                    remove = Some(k);
+                }
+                ui.end_row();
             }
-            let is_target = current_target == Some(k);
-            if ui
-                .radio(is_target, "")
-                .on_hover_text("goal: touch this obstacle")
-                .accessible_name(format!("target obstacle {k}"))
-                .clicked()
-                && !is_target
-            {
-                target = Some(k);
-            }
-            if named_button(ui, "🗑", &format!("remove obstacle {k}")).clicked() {
-                remove = Some(k);
-            }
-            ui.end_row();
-        }
-    });
+        });
     if let Some(k) = target {
         model.edit(|s| s.goal = Some(Goal::Target(k)));
     }
@@ -68,22 +74,31 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
     {
         ui.add_space(4.0);
         ui.label(RichText::new(format!("Obstacle #{k}")).strong());
-        Grid::new("selected obstacle").num_columns(2).show(ui, |ui| {
-            for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-                let edited = drag_row(ui, &format!("centre {name} (m)"), ball.center[axis], |v| {
-                    DragValue::new(v).speed(0.005).range(-10.0..=10.0).max_decimals(4)
+        Grid::new("selected obstacle")
+            .num_columns(2)
+            .show(ui, |ui| {
+                for (axis, name) in ["x", "y", "z"].iter().enumerate() {
+                    let edited =
+                        drag_row(ui, &format!("centre {name} (m)"), ball.center[axis], |v| {
+                            DragValue::new(v)
+                                .speed(0.005)
+                                .range(-10.0..=10.0)
+                                .max_decimals(4)
+                        });
+                    if let Some(v) = edited {
+                        model.edit(|s| s.obstacles[k].center[axis] = v);
+                    }
+                }
+                let edited = drag_row(ui, "radius (m)", ball.radius, |v| {
+                    DragValue::new(v)
+                        .speed(0.002)
+                        .range(0.005..=2.0)
+                        .max_decimals(4)
                 });
                 if let Some(v) = edited {
-                    model.edit(|s| s.obstacles[k].center[axis] = v);
+                    model.edit(|s| s.obstacles[k].radius = v);
                 }
-            }
-            let edited = drag_row(ui, "radius (m)", ball.radius, |v| {
-                DragValue::new(v).speed(0.002).range(0.005..=2.0).max_decimals(4)
             });
-            if let Some(v) = edited {
-                model.edit(|s| s.obstacles[k].radius = v);
-            }
-        });
     }
 
     ui.add_space(4.0);

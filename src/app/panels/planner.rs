@@ -23,7 +23,12 @@ pub struct Live {
 /// A live replan is requested while dragging only when the last one took less than this.
 pub const LIVE_BUDGET_MS: f64 = 100.0;
 
-pub fn show(ui: &mut Ui, model: &mut Model, busy: Option<(Duration, bool)>, live: &mut Live) -> Option<Action> {
+pub fn show(
+    ui: &mut Ui,
+    model: &mut Model,
+    busy: Option<(Duration, bool)>,
+    live: &mut Live,
+) -> Option<Action> {
     let mut action = None;
     let p = model.scene.planner.clone();
     Grid::new("planner").num_columns(2).show(ui, |ui| {
@@ -43,31 +48,48 @@ pub fn show(ui: &mut Ui, model: &mut Model, busy: Option<(Duration, bool)>, live
             model.edit(|s| s.planner.algorithm = algorithm);
         }
         if let Some(v) = drag_row(ui, "Step (°)", p.step.to_degrees(), |v| {
-            DragValue::new(v).speed(0.01).range(0.01..=20.0).max_decimals(3)
+            DragValue::new(v)
+                .speed(0.01)
+                .range(0.01..=20.0)
+                .max_decimals(3)
         }) {
             model.edit(|s| s.planner.step = v.to_radians());
         }
-        if let Some(v) = drag_row(ui, "Kp", p.kp, |v| DragValue::new(v).speed(0.01).range(0.0..=20.0)) {
+        if let Some(v) = drag_row(ui, "Kp", p.kp, |v| {
+            DragValue::new(v).speed(0.01).range(0.0..=20.0)
+        }) {
             model.edit(|s| s.planner.kp = v);
         }
         if let Some(v) = drag_row(ui, "Max iterations", p.max_iterations as f64, |v| {
-            DragValue::new(v).speed(50.0).range(1.0..=MAX_ITERATIONS as f64).max_decimals(0)
+            DragValue::new(v)
+                .speed(50.0)
+                .range(1.0..=MAX_ITERATIONS as f64)
+                .max_decimals(0)
         }) {
             model.edit(|s| s.planner.max_iterations = v as u64);
         }
         let clearance = model.scene.clearance;
         if let Some(v) = drag_row(ui, "Clearance (mm)", clearance * 1e3, |v| {
-            DragValue::new(v).speed(0.1).range(0.0..=200.0).max_decimals(2)
+            DragValue::new(v)
+                .speed(0.1)
+                .range(0.0..=200.0)
+                .max_decimals(2)
         }) {
             model.edit(|s| s.clearance = v * 1e-3);
         }
         if let Some(v) = drag_row(ui, "Seed", p.seed as f64, |v| {
-            DragValue::new(v).speed(1.0).range(0.0..=1e15).max_decimals(0)
+            DragValue::new(v)
+                .speed(1.0)
+                .range(0.0..=1e15)
+                .max_decimals(0)
         }) {
             model.edit(|s| s.planner.seed = v as u64);
         }
         if let Some(v) = drag_row(ui, "Range (°)", p.range.to_degrees(), |v| {
-            DragValue::new(v).speed(0.5).range(0.5..=180.0).max_decimals(1)
+            DragValue::new(v)
+                .speed(0.5)
+                .range(0.5..=180.0)
+                .max_decimals(1)
         }) {
             model.edit(|s| s.planner.range = v.to_radians());
         }
@@ -75,10 +97,16 @@ pub fn show(ui: &mut Ui, model: &mut Model, busy: Option<(Duration, bool)>, live
 
     ui.horizontal(|ui| {
         let planning = busy.is_some_and(|(_, is_live)| !is_live);
-        if ui.add_enabled(!planning, egui::Button::new("▶ Plan")).accessible_name("Plan").clicked() {
+        if ui
+            .add_enabled(!planning, egui::Button::new("Plan"))
+            .clicked()
+        {
             action = Some(Action::Plan);
         }
-        if ui.add_enabled(busy.is_some(), egui::Button::new("Cancel")).clicked() {
+        if ui
+            .add_enabled(busy.is_some(), egui::Button::new("Cancel"))
+            .clicked()
+        {
             action = Some(Action::Cancel);
         }
         if let Some((elapsed, is_live)) = busy {
@@ -88,7 +116,9 @@ pub fn show(ui: &mut Ui, model: &mut Model, busy: Option<(Duration, bool)>, live
         }
     });
     ui.checkbox(&mut live.enabled, "Live replanning while dragging")
-        .on_hover_text(format!("replans on every drag step while a plan takes under {LIVE_BUDGET_MS} ms"));
+        .on_hover_text(format!(
+            "replans on every drag step while a plan takes under {LIVE_BUDGET_MS} ms"
+        ));
     if live.enabled
         && let Some(ms) = live.last_ms
     {

@@ -19,7 +19,12 @@ pub enum Quantity {
 }
 
 impl Quantity {
-    const ALL: [Quantity; 4] = [Self::Position, Self::Velocity, Self::Acceleration, Self::Jerk];
+    const ALL: [Quantity; 4] = [
+        Self::Position,
+        Self::Velocity,
+        Self::Acceleration,
+        Self::Jerk,
+    ];
 
     fn name(self) -> &'static str {
         match self {
@@ -71,7 +76,11 @@ impl Plots {
                 ui.colored_label(super::WARN_COLOR, "outdated plan");
             }
         });
-        let curves = model.plan.as_ref().map(|p| p.curves.as_slice()).unwrap_or_default();
+        let curves = model
+            .plan
+            .as_ref()
+            .map(|p| p.curves.as_slice())
+            .unwrap_or_default();
         let limit = match self.quantity {
             Quantity::Velocity => Some(model.scene.trajectory.v_max),
             Quantity::Acceleration => Some(model.scene.trajectory.a_max),
@@ -85,16 +94,28 @@ impl Plots {
             .allow_scroll(false)
             .show(ui, |plot| {
                 for j in 0..dof {
-                    let points: Vec<[f64; 2]> = curves.iter().map(|s| [s.t, quantity.of(s)[j]]).collect();
-                    plot.line(Line::new(format!("joint {}", j + 1), points).color(JOINT_COLORS[j % JOINT_COLORS.len()]));
+                    let points: Vec<[f64; 2]> =
+                        curves.iter().map(|s| [s.t, quantity.of(s)[j]]).collect();
+                    plot.line(
+                        Line::new(format!("joint {}", j + 1), points)
+                            .color(JOINT_COLORS[j % JOINT_COLORS.len()]),
+                    );
                 }
                 if let Some(limit) = limit {
                     for y in [limit, -limit] {
-                        plot.hline(HLine::new("limit", y).color(Color32::GRAY).style(LineStyle::dashed_loose()));
+                        plot.hline(
+                            HLine::new("limit", y)
+                                .color(Color32::GRAY)
+                                .style(LineStyle::dashed_loose()),
+                        );
                     }
                 }
                 if !curves.is_empty() {
-                    plot.vline(VLine::new("replay", replay.t).color(rgba(palette::ACCENT)).width(1.5));
+                    plot.vline(
+                        VLine::new("replay", replay.t)
+                            .color(rgba(palette::ACCENT))
+                            .width(1.5),
+                    );
                 }
             });
     }

@@ -50,7 +50,11 @@ fn tree(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
                 replay.step_tree(step, iterations);
             }
         }
-        let (text, name) = if replay.tree_playing { ("⏸", "Pause tree") } else { ("▶", "Play tree") };
+        let (text, name) = if replay.tree_playing {
+            ("Pause", "Pause tree")
+        } else {
+            ("Play", "Play tree")
+        };
         if named_button(ui, text, name).clicked() {
             if !replay.tree_playing && replay.iteration >= last {
                 replay.iteration = 0;
@@ -66,14 +70,21 @@ fn tree(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
     });
     ui.horizontal(|ui| {
         let label = ui.label("Speed");
-        ui.add(DragValue::new(&mut replay.rate).range(1.0..=100_000.0).suffix(" it/s"))
-            .labelled_by(label.id);
+        ui.add(
+            DragValue::new(&mut replay.rate)
+                .range(1.0..=100_000.0)
+                .suffix(" it/s"),
+        )
+        .labelled_by(label.id);
     });
     let event = log.events[replay.iteration];
     let what = match event.outcome {
         Outcome::Added => "added a node".to_string(),
         Outcome::Reached => "reached the goal".to_string(),
-        Outcome::Blocked => format!("blocked: cylinder {} hit obstacle #{}", event.cylinder, event.obstacle),
+        Outcome::Blocked => format!(
+            "blocked: cylinder {} hit obstacle #{}",
+            event.cylinder, event.obstacle
+        ),
         Outcome::Unproven => "edge not provable (grazing)".to_string(),
         Outcome::OutOfLimits => "left the joint limits".to_string(),
         Outcome::Degenerate => "sample too close to the tree".to_string(),
@@ -83,8 +94,16 @@ fn tree(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
         event.nodes_after, event.near
     ));
     ui.horizontal(|ui| {
-        for (name, color) in [("sample", palette::ACCENT), ("nearest", palette::START), ("new node", palette::PATH)] {
-            ui.label(RichText::new(format!("● {name}")).small().color(rgba(color)));
+        for (name, color) in [
+            ("sample", palette::ACCENT),
+            ("nearest", palette::START),
+            ("new node", palette::PATH),
+        ] {
+            ui.label(
+                RichText::new(format!("• {name}"))
+                    .small()
+                    .color(rgba(color)),
+            );
         }
     });
 }
@@ -101,11 +120,18 @@ fn trajectory(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
         return;
     };
     replay.t = replay.t.clamp(0.0, duration);
-    if ui.add(Slider::new(&mut replay.t, 0.0..=duration).text("t (s)")).dragged() {
+    if ui
+        .add(Slider::new(&mut replay.t, 0.0..=duration).text("t (s)"))
+        .dragged()
+    {
         replay.traj_playing = false;
     }
     ui.horizontal(|ui| {
-        let (text, name) = if replay.traj_playing { ("⏸ Pause", "Pause trajectory") } else { ("▶ Play", "Play trajectory") };
+        let (text, name) = if replay.traj_playing {
+            ("Pause", "Pause trajectory")
+        } else {
+            ("Play", "Play trajectory")
+        };
         if ui.button(text).accessible_name(name).clicked() {
             if !replay.traj_playing && replay.t >= duration {
                 replay.t = 0.0;
@@ -114,8 +140,13 @@ fn trajectory(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
         }
         ui.checkbox(&mut replay.looping, "Loop");
         let label = ui.label("Speed");
-        ui.add(DragValue::new(&mut replay.speed).range(0.05..=10.0).speed(0.01).suffix("×"))
-            .labelled_by(label.id);
+        ui.add(
+            DragValue::new(&mut replay.speed)
+                .range(0.05..=10.0)
+                .speed(0.01)
+                .suffix("×"),
+        )
+        .labelled_by(label.id);
     });
     ui.label(format!("duration {} s", fmt_num(duration, 3)));
 }

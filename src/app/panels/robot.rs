@@ -29,7 +29,11 @@ impl Cell {
             Unit::Metre => fmt_num(si, 5),
             Unit::Degree => fmt_num(si.to_degrees(), 4),
         };
-        Self { text: shown, value: Some(si), unit }
+        Self {
+            text: shown,
+            value: Some(si),
+            unit,
+        }
     }
 
     /// Shows the cell; true when its text changed.
@@ -41,10 +45,15 @@ impl Cell {
         }
         let changed = ui.add(edit).accessible_name(name).changed();
         if changed {
-            self.value = self.text.trim().parse::<f64>().ok().map(|v| match self.unit {
-                Unit::Metre => v,
-                Unit::Degree => v.to_radians(),
-            });
+            self.value = self
+                .text
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .map(|v| match self.unit {
+                    Unit::Metre => v,
+                    Unit::Degree => v.to_radians(),
+                });
         }
         changed
     }
@@ -105,7 +114,9 @@ impl RobotEditor {
             convention: robot.convention,
             base: {
                 let v = [t.x, t.y, t.z, r, p, y];
-                std::array::from_fn(|i| Cell::new(v[i], if i < 3 { Unit::Metre } else { Unit::Degree }))
+                std::array::from_fn(|i| {
+                    Cell::new(v[i], if i < 3 { Unit::Metre } else { Unit::Degree })
+                })
             },
             links: robot
                 .links
@@ -158,58 +169,64 @@ impl RobotEditor {
             }
         });
 
-        ui.label(RichText::new("DH table (modified: αᵢ₋₁, aᵢ₋₁, dᵢ)").small());
-        Grid::new("dh table").striped(true).spacing([4.0, 2.0]).show(ui, |ui| {
-            ui.label("");
-            for (_, header, _) in LINK_FIELDS {
-                ui.label(RichText::new(header).strong());
-            }
-            ui.end_row();
-            for (i, row) in self.links.iter_mut().enumerate() {
-                ui.label(format!("{}", i + 1));
-                for (f, cell) in row.iter_mut().enumerate() {
-                    let name = format!("joint {} {}", i + 1, LINK_FIELDS[f].0);
-                    changed |= cell.show(ui, &name, flagged == Some(Spot::Link(i, f)));
+        ui.label(RichText::new("DH table: angles in degrees, lengths in metres").small());
+        Grid::new("dh table")
+            .striped(true)
+            .spacing([4.0, 2.0])
+            .show(ui, |ui| {
+                ui.label("");
+                for (_, header, _) in LINK_FIELDS {
+                    ui.label(RichText::new(header).strong());
                 }
                 ui.end_row();
-            }
-        });
+                for (i, row) in self.links.iter_mut().enumerate() {
+                    ui.label(format!("{}", i + 1));
+                    for (f, cell) in row.iter_mut().enumerate() {
+                        let name = format!("joint {} {}", i + 1, LINK_FIELDS[f].0);
+                        changed |= cell.show(ui, &name, flagged == Some(Spot::Link(i, f)));
+                    }
+                    ui.end_row();
+                }
+            });
 
         ui.add_space(4.0);
         ui.label(RichText::new("Collision cylinders (m)").strong());
         let dof = self.links.len();
         let mut remove = None;
-        Grid::new("cylinder table").striped(true).spacing([4.0, 2.0]).show(ui, |ui| {
-            for header in ["#", "frame", "axis", "from", "to", "radius", ""] {
-                ui.label(RichText::new(header).strong());
-            }
-            ui.end_row();
-            for (i, row) in self.cylinders.iter_mut().enumerate() {
-                ui.label(format!("{i}"));
-                let before = (row.frame, row.axis);
-                ui.add(DragValue::new(&mut row.frame).range(1..=dof.max(1)))
-                    .accessible_name(format!("cylinder {i} frame"));
-                ComboBox::from_id_salt(("cylinder axis", i))
-                    .width(34.0)
-                    .selected_text(axis_name(row.axis))
-                    .show_ui(ui, |ui| {
-                        for a in [Axis::X, Axis::Y, Axis::Z] {
-                            ui.selectable_value(&mut row.axis, a, axis_name(a));
-                        }
-                    })
-                    .response
-                    .accessible_name(format!("cylinder {i} axis"));
-                changed |= before != (row.frame, row.axis);
-                for (f, cell) in row.cells.iter_mut().enumerate() {
-                    let name = format!("cylinder {i} {}", CYLINDER_FIELDS[f]);
-                    changed |= cell.show(ui, &name, flagged == Some(Spot::Cylinder(i, f)));
-                }
-                if named_button(ui, "🗑", &format!("remove cylinder {i}")).clicked() {
-                    remove = Some(i);
+        Grid::new("cylinder table")
+            .striped(true)
+            .spacing([4.0, 2.0])
+            .show(ui, |ui| {
+                for header in ["#", "frame", "axis", "from", "to", "radius", ""] {
+                    ui.label(RichText::new(header).strong());
                 }
                 ui.end_row();
-            }
-        });
+                for (i, row) in self.cylinders.iter_mut().enumerate() {
+                    ui.label(format!("{i}"));
+                    let before = (row.frame, row.axis);
+                    ui.add(DragValue::new(&mut row.frame).range(1..=dof.max(1)))
+                        .accessible_name(format!("cylinder {i} frame"));
+                    ComboBox::from_id_salt(("cylinder axis", i))
+                        .width(34.0)
+                        .selected_text(axis_name(row.axis))
+                        .show_ui(ui, |ui| {
+                            for a in [Axis::X, Axis::Y, Axis::Z] {
+                                ui.selectable_value(&mut row.axis, a, axis_name(a));
+                            }
+                        })
+                        .response
+                        .accessible_name(format!("cylinder {i} axis"));
+                    changed |= before != (row.frame, row.axis);
+                    for (f, cell) in row.cells.iter_mut().enumerate() {
+                        let name = format!("cylinder {i} {}", CYLINDER_FIELDS[f]);
+                        changed |= cell.show(ui, &name, flagged == Some(Spot::Cylinder(i, f)));
+                    }
+                    if named_button(ui, "×", &format!("remove cylinder {i}")).clicked() {
+                        remove = Some(i);
+                    }
+                    ui.end_row();
+                }
+            });
         if let Some(i) = remove {
             self.cylinders.remove(i);
             changed = true;
@@ -227,7 +244,10 @@ impl RobotEditor {
             self.problem = self.apply(model).err();
         }
         if let Some(problem) = &self.problem {
-            ui.colored_label(ERROR_COLOR, format!("⚠ {} (the last valid robot is kept)", problem.message));
+            ui.colored_label(
+                ERROR_COLOR,
+                format!("{} (the last valid robot is kept)", problem.message),
+            );
         }
     }
 
@@ -249,7 +269,13 @@ impl RobotEditor {
             for (f, cell) in row.iter().enumerate() {
                 v[f] = value(cell, Spot::Link(i, f))?;
             }
-            links.push(Link { alpha: v[0], a: v[1], d: v[2], offset: v[3], limits: [v[4], v[5]] });
+            links.push(Link {
+                alpha: v[0],
+                a: v[1],
+                d: v[2],
+                offset: v[3],
+                limits: [v[4], v[5]],
+            });
         }
         let mut cylinders = Vec::with_capacity(self.cylinders.len());
         for (i, row) in self.cylinders.iter().enumerate() {
@@ -257,7 +283,13 @@ impl RobotEditor {
             for (f, cell) in row.cells.iter().enumerate() {
                 v[f] = value(cell, Spot::Cylinder(i, f))?;
             }
-            cylinders.push(LinkCylinder { frame: row.frame, axis: row.axis, from: v[0], to: v[1], radius: v[2] });
+            cylinders.push(LinkCylinder {
+                frame: row.frame,
+                axis: row.axis,
+                from: v[0],
+                to: v[1],
+                radius: v[2],
+            });
         }
         let robot = Robot {
             name: self.name.clone(),
@@ -266,12 +298,18 @@ impl RobotEditor {
             links,
             cylinders,
         };
-        let text = toml::to_string(&robot_table(&robot)).map_err(|e| Problem { spot: None, message: e.to_string() })?;
+        let text = toml::to_string(&robot_table(&robot)).map_err(|e| Problem {
+            spot: None,
+            message: e.to_string(),
+        })?;
         parse_robot(&text, "robot").map_err(|e| Problem {
             spot: spot_of(&e.key),
             message: format!("{}: {}", e.key, e.message),
         })?;
-        model.set_robot(robot).map_err(|message| Problem { spot: None, message })
+        model.set_robot(robot).map_err(|message| Problem {
+            spot: None,
+            message,
+        })
     }
 }
 
@@ -289,7 +327,10 @@ fn spot_of(key: &str) -> Option<Spot> {
             };
             Some(Spot::Link(index, f))
         }
-        "cylinders" => Some(Spot::Cylinder(index, CYLINDER_FIELDS.iter().position(|n| *n == field)?)),
+        "cylinders" => Some(Spot::Cylinder(
+            index,
+            CYLINDER_FIELDS.iter().position(|n| *n == field)?,
+        )),
         _ => None,
     }
 }

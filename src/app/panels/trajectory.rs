@@ -36,7 +36,10 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
             model.edit(|s| s.trajectory.a_max = v);
         }
         if let Some(v) = drag_row(ui, "dt (ms)", t.dt * 1e3, |v| {
-            DragValue::new(v).speed(0.1).range(MIN_DT * 1e3..=1000.0).max_decimals(3)
+            DragValue::new(v)
+                .speed(0.1)
+                .range(MIN_DT * 1e3..=1000.0)
+                .max_decimals(3)
         }) {
             model.edit(|s| s.trajectory.dt = v * 1e-3);
         }

@@ -60,6 +60,20 @@ pub fn solve_ik(robot: &Robot, target: &Pose, near: &[f64]) -> Vec<Vec<f64>> {
 
 /// Every 2π-shift of `q` (joint by joint) that lies within the limits.
 fn limit_shifts(robot: &Robot, q: &[f64]) -> Vec<Vec<f64>> {
+    // The common case: limits narrower than a turn leave at most one shift per joint.
+    let narrow = robot.links.iter().all(|l| l.limits[1] - l.limits[0] < TAU);
+    if narrow {
+        let mut single = Vec::with_capacity(q.len());
+        for (link, &value) in robot.links.iter().zip(q) {
+            let [lo, hi] = link.limits;
+            let shifted = value + ((lo - value) / TAU).ceil() * TAU;
+            if shifted > hi {
+                return Vec::new();
+            }
+            single.push(shifted);
+        }
+        return vec![single];
+    }
     let mut out = vec![Vec::with_capacity(q.len())];
     for (link, &value) in robot.links.iter().zip(q) {
         let [lo, hi] = link.limits;

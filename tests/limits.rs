@@ -1,0 +1,416 @@
+//! Absurd but valid-looking inputs give a clear error naming the key (exit 2) or a bounded
+//! successful run, never a hang or an out-of-memory abort. The limits relied on are the
+//! README's: joints <= 64, obstacles <= 100 000, |x| <= 10^4 m, max_iterations <= 10^7,
+//! dt >= 1 µs and at most 10^6 samples per trajectory (fewer for more than 6 joints: at most
+//! 6·10^6 joint values).
+//!
+//! Each run has a wall-clock deadline (the child is killed and the test fails past it) and,
+//! through `sh -c ulimit -v`, a 4 GiB address-space cap, so that a runaway allocation aborts
+//! the child instead of the machine.
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Address-space cap of every child, KiB.
+const MEMORY_KIB: u64 = 4 << 20;
+
+struct Run {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+    elapsed: Duration,
+}
+
+/// Runs the binary under the memory cap with `stdin`, killing it after `deadline`.
+fn armviz_env(args: &[&str], stdin: &str, deadline: Duration, env: &[(&str, &str)]) -> Run {
+    let script = format!("ulimit -v {MEMORY_KIB} && exec \"$0\" \"$@\"");
+    let mut command = Command::new("sh");
+    command
+        .arg("-c")
+        .arg(script)
+        .arg(env!("CARGO_BIN_EXE_armviz"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    for (k, v) in env {
+        command.env(k, v);
+    }
+    let began = Instant::now();
+    let mut child = command.spawn().expect("the binary runs");
+    let mut input = child.stdin.take().expect("stdin is piped");
+    let stdin = stdin.to_string();
+    let writer = std::thread::spawn(move || {
+        // The child may stop reading early (a bad line): a broken pipe is fine.
+        let _ = input.write_all(stdin.as_bytes());
+    });
+    let mut out = child.stdout.take().expect("stdout is piped");
+    let mut err = child.stderr.take().expect("stderr is piped");
+    let reader = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        std::io::Read::read_to_end(&mut out, &mut s).ok();
+        s
+    });
+    let err_reader = std::thread::spawn(move || {
+        let mut s = Vec::new();
+        std::io::Read::read_to_end(&mut err, &mut s).ok();
+        s
+    });
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait works") {
+            break status;
+        }
+        if began.elapsed() > deadline {
+            child.kill().ok();
+            child.wait().ok();
+            panic!("armviz {args:?} still running after {deadline:?}: a hang");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let elapsed = began.elapsed();
+    writer.join().expect("stdin writer");
+    Run {
+        code: status.code(),
+        stdout: String::from_utf8_lossy(&reader.join().expect("stdout reader")).into_owned(),
+        stderr: String::from_utf8_lossy(&err_reader.join().expect("stderr reader")).into_owned(),
+        elapsed,
+    }
+}
+
+fn armviz(args: &[&str], stdin: &str, deadline: Duration) -> Run {
+    armviz_env(args, stdin, deadline, &[])
+}
+
+const SHORT: Duration = Duration::from_secs(60);
+
+/// A scratch folder unique to one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("armviz-limits-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("scratch file");
+    path.to_str().expect("utf-8 path").to_string()
+}
+
+/// Exit 2 with one stderr line containing every needle.
+fn expect_input_error(run: &Run, needles: &[&str]) {
+    assert_eq!(run.code, Some(2), "stderr: {}", run.stderr);
+    assert_eq!(run.stderr.trim().lines().count(), 1, "{}", run.stderr);
+    for needle in needles {
+        assert!(
+            run.stderr.contains(needle),
+            "expected `{needle}` in: {}",
+            run.stderr
+        );
+    }
+}
+
+const SCENE_TAIL: &str = "[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n\n[goal]\nq = [0.3, -0.2, 0.2, 0.0, 0.3, 0.0]\n";
+
+fn seed_like(extra: &str) -> String {
+    format!("name = \"limits\"\nclearance = 0.01\n{extra}\n{SCENE_TAIL}")
+}
+
+/// A robot file with `n` joints on a straight chain and one cylinder per link.
+fn chain_robot(n: usize, cylinder: &str) -> String {
+    let mut text = String::from("name = \"chain\"\nconvention = \"modified\"\n");
+    for _ in 0..n {
+        text.push_str("\n[[links]]\nalpha = 0.0\na = 0.05\nd = 0.0\nlimits = [-3.0, 3.0]\n");
+    }
+    for frame in 1..=n {
+        write!(
+            text,
+            "\n[[cylinders]]\nframe = {frame}\naxis = \"x\"\n{cylinder}\n"
+        )
+        .unwrap();
+    }
+    text
+}
+
+#[test]
+fn a_million_obstacles_is_refused_naming_the_key() {
+    let dir = scratch("million");
+    let mut text = String::with_capacity(64 << 20);
+    text.push_str("name = \"million\"\n");
+    for i in 0..1_000_000u32 {
+        let x = f64::from(i % 1000) * 0.01;
+        writeln!(text, "[[obstacles]]\ncenter = [{x}, 5.0, 5.0]\nradius = 0.01").unwrap();
+    }
+    let path = write(&dir, "scene.toml", &text);
+    let run = armviz(&["plan", &path], "", SHORT);
+    // Obstacle 100 000 (0-based) starts on line 2 + 3 * 100 000.
+    expect_input_error(
+        &run,
+        &[
+            "scene.toml:300002: obstacles",
+            "at most 100000 obstacles are supported, got 1000000",
+        ],
+    );
+}
+
+#[test]
+fn a_million_obstacles_on_a_check_line_is_a_bounded_run() {
+    let mut line = String::from("{\"q\":[0,0,0,0,0,0],\"obstacles\":[");
+    for i in 0..1_000_000u32 {
+        if i > 0 {
+            line.push(',');
+        }
+        let x = f64::from(i % 1000) * 0.01;
+        write!(line, "{{\"center\":[{x},5,5],\"radius\":0.01}}").unwrap();
+    }
+    line.push_str("]}\n");
+    let run = armviz(&["check"], &line, SHORT);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let answer: serde_json::Value = serde_json::from_str(run.stdout.trim()).expect("one line");
+    assert_eq!(answer["collides"], false);
+    let d = answer["min_distance"].as_f64().expect("a distance");
+    assert!(d > 3.0 && d < 6.0, "min_distance {d}");
+}
+
+#[test]
+fn a_radius_of_a_billion_metres_is_refused_in_files_and_measured_on_check_lines() {
+    let dir = scratch("radius");
+    let scene = seed_like("[[obstacles]]\ncenter = [0.5, 0.0, 0.5]\nradius = 1e9\n");
+    let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &[
+            "scene.toml:5: obstacles[0].radius (obstacle 0)",
+            "1000000000 is out of range (|x| <= 10000)",
+        ],
+    );
+    write(
+        &dir,
+        "robot.toml",
+        &chain_robot(6, "from = 0.0\nto = 0.05\nradius = 1e9"),
+    );
+    let scene = seed_like("[robot]\nfile = \"robot.toml\"\n");
+    let run = armviz(&["plan", &write(&dir, "scene2.toml", &scene)], "", SHORT);
+    expect_input_error(&run, &["robot.toml:", "cylinders[0].radius (cylinder 0)"]);
+    // On a check line a huge ball is valid: it swallows the arm.
+    let run = armviz(
+        &["check"],
+        "{\"q\":[0,0,0,0,0,0],\"obstacles\":[{\"center\":[0,0,0],\"radius\":1e9}]}\n",
+        SHORT,
+    );
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let answer: serde_json::Value = serde_json::from_str(run.stdout.trim()).expect("one line");
+    assert_eq!(answer["collides"], true);
+    assert_eq!(answer["min_distance"].as_f64(), Some(0.0));
+}
+
+#[test]
+fn a_trillion_iterations_is_refused_naming_the_key() {
+    let dir = scratch("iterations");
+    let scene = seed_like("[planner]\nmax_iterations = 1000000000000\n");
+    let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &[
+            "scene.toml:4: planner.max_iterations",
+            "must be in 1..=10000000, got 1000000000000",
+        ],
+    );
+}
+
+#[test]
+fn a_hundred_joint_chain_is_refused_and_sixty_four_joints_run() {
+    let dir = scratch("joints");
+    write(
+        &dir,
+        "robot.toml",
+        &chain_robot(100, "from = 0.0\nto = 0.05\nradius = 0.01"),
+    );
+    let scene = "name = \"chain\"\n[robot]\nfile = \"robot.toml\"\n";
+    let path = write(&dir, "scene.toml", scene);
+    let run = armviz(&["fk", "--scene", &path], "", SHORT);
+    expect_input_error(
+        &run,
+        &[
+            "robot.toml:",
+            "links: at most 64 joints are supported, got 100",
+        ],
+    );
+
+    // 64 joints, the limit: fk answers, and a short plan finishes either way.
+    write(
+        &dir,
+        "robot64.toml",
+        &chain_robot(64, "from = 0.0\nto = 0.05\nradius = 0.01"),
+    );
+    let zeros = vec!["0.0"; 64].join(", ");
+    let goal = vec!["0.01"; 64].join(", ");
+    let scene = format!(
+        "name = \"chain64\"\n[robot]\nfile = \"robot64.toml\"\n[[obstacles]]\ncenter = [1.0, 1.0, 1.0]\nradius = 0.1\n[start]\nq = [{zeros}]\n[goal]\nq = [{goal}]\n[planner]\nalgorithm = \"rrt-connect\"\nmax_iterations = 200\n"
+    );
+    let path = write(&dir, "scene64.toml", &scene);
+    let run = armviz(&["fk", "--scene", &path], &format!("{{\"q\":[{zeros}]}}\n"), SHORT);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let answer: serde_json::Value = serde_json::from_str(run.stdout.trim()).expect("one line");
+    let frames = answer["frames"].as_array().expect("frames");
+    assert_eq!(frames.len(), 64);
+    // A straight chain of 64 links of 0.05 m: the last frame sits at x = 63 * 0.05.
+    assert!((frames[63][3].as_f64().unwrap() - 3.15).abs() < 1e-9);
+    let run = armviz(&["plan", &path], "", SHORT);
+    assert!(
+        matches!(run.code, Some(0) | Some(1)),
+        "exit {:?}: {}",
+        run.code,
+        run.stderr
+    );
+    if run.code == Some(0) {
+        let plan: serde_json::Value = serde_json::from_str(&run.stdout).expect("plan JSON");
+        assert_eq!(plan["goal"].as_array().map(Vec::len), Some(64));
+    }
+}
+
+#[test]
+fn zero_length_and_zero_radius_cylinders_are_refused_naming_the_key() {
+    let dir = scratch("cylinders");
+    write(
+        &dir,
+        "robot.toml",
+        &chain_robot(6, "from = 0.1\nto = 0.1\nradius = 0.01"),
+    );
+    let scene = seed_like("[robot]\nfile = \"robot.toml\"\n");
+    let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &[
+            "robot.toml:",
+            "cylinders[0].to (cylinder 0): `from` (0.1) must be < `to` (0.1)",
+        ],
+    );
+    write(
+        &dir,
+        "robot0.toml",
+        &chain_robot(6, "from = 0.0\nto = 0.1\nradius = 0.0"),
+    );
+    let scene = seed_like("[robot]\nfile = \"robot0.toml\"\n");
+    let run = armviz(&["plan", &write(&dir, "scene0.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &["cylinders[0].radius (cylinder 0): must be > 0, got 0"],
+    );
+}
+
+#[test]
+fn a_picosecond_dt_is_refused_by_plan_and_traj() {
+    let dir = scratch("dt");
+    let scene = seed_like("[trajectory]\ndt = 1e-12\n");
+    let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &["scene.toml:4: trajectory.dt", "must be >= 0.000001 s"],
+    );
+    let request = "{\"waypoints\":[[0,0],[1,0.5],[2,0]],\"durations\":[1,1],\"dt\":1e-12}";
+    for method in ["min-jerk", "min-snap", "b-spline"] {
+        let with_method = request.replace("\"dt\"", &format!("\"method\":\"{method}\",\"dt\""));
+        let path = write(&dir, "request.json", &with_method);
+        let run = armviz(&["traj", &path], "", SHORT);
+        expect_input_error(
+            &run,
+            &[
+                "request.json: dt = 0.000000000001 over 2 s gives more than 1000000 samples",
+            ],
+        );
+    }
+}
+
+#[test]
+fn the_smallest_dt_on_a_plan_is_bounded_by_the_sample_limit() {
+    let dir = scratch("dt-min");
+    // Valid (1 µs), but the seed plan's trajectory lasts seconds: over 10^6 samples.
+    let scene = seed_like("[trajectory]\ndt = 1e-6\n");
+    let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &["trajectory.dt: dt = 0.000001 over", "more than 1000000 samples"],
+    );
+}
+
+#[test]
+fn many_joints_times_many_samples_is_refused_not_an_out_of_memory_abort() {
+    // 1000 joints × 10^6 samples would be 32 GB of samples: the sample limit scales down
+    // with the joint count (6·10^6 joint values), so this is an input error.
+    let dir = scratch("wide");
+    let zeros = vec!["0"; 1000].join(",");
+    let ones = vec!["1"; 1000].join(",");
+    let request =
+        format!("{{\"waypoints\":[[{zeros}],[{ones}]],\"durations\":[1],\"dt\":1.0e-6}}");
+    let run = armviz(&["traj", &write(&dir, "request.json", &request)], "", SHORT);
+    expect_input_error(
+        &run,
+        &["request.json: dt = 0.000001 over 1 s gives more than 6000 samples"],
+    );
+    // Within the scaled limit the same request runs.
+    let request = request.replace("1.0e-6", "2.0e-4");
+    let run = armviz(&["traj", &write(&dir, "ok.json", &request)], "", SHORT);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let answer: serde_json::Value = serde_json::from_str(run.stdout.trim()).expect("JSON");
+    let samples = answer["samples"].as_array().expect("samples");
+    assert_eq!(samples.len(), 5001);
+    assert_eq!(samples[5000]["q"][999].as_f64(), Some(1.0));
+}
+
+#[test]
+fn the_harness_times_and_caps_its_children() {
+    let run = armviz(&["fk"], "{\"q\":[0,0,0,0,0,0]}\n", SHORT);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.elapsed < SHORT);
+    // The memory cap is in force: the shell reports it to the child.
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(format!("ulimit -v {MEMORY_KIB} && ulimit -v"))
+        .output()
+        .expect("sh runs");
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout).trim(),
+        MEMORY_KIB.to_string()
+    );
+}
+
+/// Byte-identical plans for the same scene and seed, across runs and rayon thread counts.
+#[test]
+fn the_same_scene_and_seed_give_byte_identical_plans() {
+    let dir = scratch("determinism");
+    let scene = seed_like(
+        "[[obstacles]]\ncenter = [0.45, 0.2, 0.7]\nradius = 0.08\n[[obstacles]]\ncenter = [0.3, -0.4, 0.5]\nradius = 0.1\n",
+    );
+    let file = write(&dir, "scene.toml", &scene);
+    for planner in ["rrt", "rrt-connect", "rrt-star"] {
+        for target in ["seed", file.as_str()] {
+            let args = ["plan", target, "--planner", planner, "--seed", "7"];
+            let runs: Vec<Run> = ["1", "2", "2"]
+                .iter()
+                .map(|threads| armviz_env(&args, "", SHORT, &[("RAYON_NUM_THREADS", threads)]))
+                .collect();
+            for run in &runs {
+                assert_eq!(run.code, Some(0), "{planner} on {target}: {}", run.stderr);
+            }
+            let plan: serde_json::Value =
+                serde_json::from_str(&runs[0].stdout).expect("plan JSON");
+            assert_eq!(plan["stats"]["seed"], 7);
+            assert_eq!(plan["stats"]["plan_ms"].as_f64(), Some(0.0));
+            assert!(
+                runs.iter().all(|r| r.stdout == runs[0].stdout),
+                "{planner} on {target}: output differs between runs or thread counts"
+            );
+            // Another seed changes the output, so the comparison above can fail.
+            let other = armviz(
+                &["plan", target, "--planner", planner, "--seed", "8"],
+                "",
+                SHORT,
+            );
+            assert_eq!(other.code, Some(0), "{}", other.stderr);
+            assert_ne!(other.stdout, runs[0].stdout, "{planner}: seed 8 = seed 7");
+        }
+    }
+}
