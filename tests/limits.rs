@@ -112,7 +112,8 @@ fn expect_input_error(run: &Run, needles: &[&str]) {
     }
 }
 
-const SCENE_TAIL: &str = "[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n\n[goal]\nq = [0.3, -0.2, 0.2, 0.0, 0.3, 0.0]\n";
+const SCENE_TAIL: &str =
+    "[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n\n[goal]\nq = [0.3, -0.2, 0.2, 0.0, 0.3, 0.0]\n";
 
 fn seed_like(extra: &str) -> String {
     format!("name = \"limits\"\nclearance = 0.01\n{extra}\n{SCENE_TAIL}")
@@ -141,7 +142,11 @@ fn a_million_obstacles_is_refused_naming_the_key() {
     text.push_str("name = \"million\"\n");
     for i in 0..1_000_000u32 {
         let x = f64::from(i % 1000) * 0.01;
-        writeln!(text, "[[obstacles]]\ncenter = [{x}, 5.0, 5.0]\nradius = 0.01").unwrap();
+        writeln!(
+            text,
+            "[[obstacles]]\ncenter = [{x}, 5.0, 5.0]\nradius = 0.01"
+        )
+        .unwrap();
     }
     let path = write(&dir, "scene.toml", &text);
     let run = armviz(&["plan", &path], "", SHORT);
@@ -251,7 +256,11 @@ fn a_hundred_joint_chain_is_refused_and_sixty_four_joints_run() {
         "name = \"chain64\"\n[robot]\nfile = \"robot64.toml\"\n[[obstacles]]\ncenter = [1.0, 1.0, 1.0]\nradius = 0.1\n[start]\nq = [{zeros}]\n[goal]\nq = [{goal}]\n[planner]\nalgorithm = \"rrt-connect\"\nmax_iterations = 200\n"
     );
     let path = write(&dir, "scene64.toml", &scene);
-    let run = armviz(&["fk", "--scene", &path], &format!("{{\"q\":[{zeros}]}}\n"), SHORT);
+    let run = armviz(
+        &["fk", "--scene", &path],
+        &format!("{{\"q\":[{zeros}]}}\n"),
+        SHORT,
+    );
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let answer: serde_json::Value = serde_json::from_str(run.stdout.trim()).expect("one line");
     let frames = answer["frames"].as_array().expect("frames");
@@ -317,9 +326,7 @@ fn a_picosecond_dt_is_refused_by_plan_and_traj() {
         let run = armviz(&["traj", &path], "", SHORT);
         expect_input_error(
             &run,
-            &[
-                "request.json: dt = 0.000000000001 over 2 s gives more than 1000000 samples",
-            ],
+            &["request.json: dt = 0.000000000001 over 2 s gives more than 1000000 samples"],
         );
     }
 }
@@ -332,7 +339,10 @@ fn the_smallest_dt_on_a_plan_is_bounded_by_the_sample_limit() {
     let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
     expect_input_error(
         &run,
-        &["trajectory.dt: dt = 0.000001 over", "more than 1000000 samples"],
+        &[
+            "trajectory.dt: dt = 0.000001 over",
+            "more than 1000000 samples",
+        ],
     );
 }
 
@@ -343,8 +353,7 @@ fn many_joints_times_many_samples_is_refused_not_an_out_of_memory_abort() {
     let dir = scratch("wide");
     let zeros = vec!["0"; 1000].join(",");
     let ones = vec!["1"; 1000].join(",");
-    let request =
-        format!("{{\"waypoints\":[[{zeros}],[{ones}]],\"durations\":[1],\"dt\":1.0e-6}}");
+    let request = format!("{{\"waypoints\":[[{zeros}],[{ones}]],\"durations\":[1],\"dt\":1.0e-6}}");
     let run = armviz(&["traj", &write(&dir, "request.json", &request)], "", SHORT);
     expect_input_error(
         &run,
@@ -395,8 +404,7 @@ fn the_same_scene_and_seed_give_byte_identical_plans() {
             for run in &runs {
                 assert_eq!(run.code, Some(0), "{planner} on {target}: {}", run.stderr);
             }
-            let plan: serde_json::Value =
-                serde_json::from_str(&runs[0].stdout).expect("plan JSON");
+            let plan: serde_json::Value = serde_json::from_str(&runs[0].stdout).expect("plan JSON");
             assert_eq!(plan["stats"]["seed"], 7);
             assert_eq!(plan["stats"]["plan_ms"].as_f64(), Some(0.0));
             assert!(

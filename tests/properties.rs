@@ -175,11 +175,7 @@ proptest! {
 
 /// Random balls around the Puma's working volume.
 fn obstacles() -> impl Strategy<Value = Vec<Ball>> {
-    vec(
-        (vec(-0.8..0.8f64, 2), 0.1..1.3f64, 0.02..0.15f64),
-        3..9,
-    )
-    .prop_map(|v| {
+    vec((vec(-0.8..0.8f64, 2), 0.1..1.3f64, 0.02..0.15f64), 3..9).prop_map(|v| {
         v.into_iter()
             .map(|(xy, z, radius)| Ball {
                 center: [xy[0], xy[1], z],

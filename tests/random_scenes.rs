@@ -160,7 +160,9 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
                 ("waypoints", &planned.smoothed.waypoints),
             ] {
                 if line.first() != Some(&scene.start) || line.last() != Some(&goal) {
-                    bad(format!("{name} does not run from the start to the goal exactly"));
+                    bad(format!(
+                        "{name} does not run from the start to the goal exactly"
+                    ));
                 }
                 if let Some(q) = line.iter().find(|q| !robot.within_limits(q)) {
                     bad(format!("{name} leaves the joint limits at {q:?}"));

@@ -207,3 +207,35 @@ fn the_tree_frame_has_one_segment_per_non_root_node() {
     // Tree segments plus the closest-pair line.
     assert_eq!(frame.lines.len(), nodes - 1 + 1);
 }
+
+#[test]
+fn armviz_snapshot_renders_every_shipped_scene() {
+    let dir = std::env::temp_dir().join(format!("armviz-snapshots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, _) in armviz::scene::BUILTIN_SCENES {
+        let out = dir.join(format!("{name}.png"));
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_armviz"))
+            .args(["snapshot", name, "--plan", "--size", "200x150", "--out"])
+            .arg(&out)
+            .output()
+            .expect("runs");
+        assert!(
+            status.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let image = image::open(&out).expect("a PNG").to_rgba8();
+        assert_eq!(image.dimensions(), (200, 150));
+        // The arm, balls and grid cover a good part of the picture: not just background.
+        let background = image.get_pixel(0, 0);
+        let drawn = image.pixels().filter(|p| *p != background).count();
+        assert!(drawn > 200 * 150 / 10, "{name}: only {drawn} pixels drawn");
+    }
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_armviz"))
+        .args(["snapshot", "seed", "--size", "0x10", "--out"])
+        .arg(dir.join("bad.png"))
+        .output()
+        .expect("runs");
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("invalid image size 0x10"));
+}

@@ -25,7 +25,7 @@ use state::Model;
 use viewport::Viewport;
 use worker::{Job, Worker};
 
-use crate::render::Frame;
+use crate::render::{Frame, OrbitCamera};
 use crate::render::scene_view::{SceneView, TreeStep, build_frame, default_camera};
 use crate::scene::Scene;
 
@@ -145,7 +145,9 @@ impl ArmvizApp {
         let mut app = Self {
             worker: Worker::new(cc.egui_ctx.clone()),
             replay: Replay::default(),
-            viewport: Viewport::new(default_camera()),
+            // A little further back than the snapshot camera: the viewport between the panels is
+            // narrower than a snapshot's 4:3.
+            viewport: Viewport::new(OrbitCamera { distance: 2.8, ..default_camera() }),
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
             plots: Plots {
@@ -348,8 +350,8 @@ impl ArmvizApp {
         ) {
             (Mode::Tree, Some(log)) => format!(
                 "tree growth · iteration {} / {}",
-                self.replay.iteration + 1,
-                log.iterations()
+                self.replay.iteration,
+                log.iterations().saturating_sub(1)
             ),
             (Mode::Trajectory, Some(_)) => format!("trajectory · t = {:.2} s", self.replay.t),
             _ => "pendant pose".to_string(),
@@ -489,11 +491,11 @@ impl eframe::App for ArmvizApp {
         });
         Panel::left("scene panel")
             .resizable(true)
-            .default_size(390.0)
+            .default_size(340.0)
             .show(ui, |ui| self.scene_panel(ui));
         Panel::right("motion panel")
             .resizable(true)
-            .default_size(330.0)
+            .default_size(300.0)
             .show(ui, |ui| self.motion_panel(ui));
         Panel::bottom("plots")
             .resizable(true)

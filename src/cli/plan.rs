@@ -10,7 +10,7 @@ use crate::scene::{PlanError, Planned, Scene};
 use crate::traj::Sample;
 
 #[derive(Serialize)]
-struct Stats {
+struct Stats<'a> {
     planner: String,
     iterations: u64,
     nodes: u64,
@@ -21,6 +21,8 @@ struct Stats {
     path_length: f64,
     waypoints_length: f64,
     seed: u64,
+    /// RRT*: (iteration, best path cost) each time the best improved.
+    best_cost_history: &'a [(u64, f64)],
 }
 
 #[derive(Serialize)]
@@ -49,7 +51,7 @@ struct PlanJson<'a> {
     trajectory: TrajectoryJson,
     goal: &'a [f64],
     shortened: &'a [Vec<f64>],
-    stats: Stats,
+    stats: Stats<'a>,
 }
 
 /// Options of `armviz plan` besides the scene.
@@ -79,7 +81,7 @@ fn to_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, Cl
     let smoothed = &planned.smoothed;
     let samples = smoothed
         .trajectory
-        .sample(scene.trajectory.dt)
+        .sample_pinned(scene.trajectory.dt, &scene.start, &planned.goal)
         .map_err(|e| CliError::input(format!("{}: trajectory.dt: {e}", scene.name)))?;
     let json = PlanJson {
         path: &planned.path,
@@ -111,6 +113,7 @@ fn to_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, Cl
             path_length: path_length(&planned.path),
             waypoints_length: path_length(&planned.shortened),
             seed: scene.planner.seed,
+            best_cost_history: &planned.search.cost_history,
         },
     };
     serde_json::to_string_pretty(&json)

@@ -169,8 +169,9 @@ fn joint_space(
                 .0
         }
     };
+    let (first, last) = (&waypoints[0], &waypoints[waypoints.len() - 1]);
     let samples = trajectory
-        .sample(request.dt)
+        .sample_pinned(request.dt, first, last)
         .map_err(|e| classify(e, name))?;
     serde_json::to_string(&TrajAnswer {
         durations: trajectory.durations().to_vec(),

@@ -185,6 +185,29 @@ impl PiecewisePoly {
         }
     }
 
+    /// [`sample`](Self::sample), with the first and last positions set to the exact end
+    /// waypoints: evaluating a piece at its end sums its coefficients, which can round the
+    /// final position by an ulp, and a controller should receive the goal bit for bit.
+    pub fn sample_pinned(
+        &self,
+        dt: f64,
+        start: &[f64],
+        end: &[f64],
+    ) -> Result<Vec<Sample>, TrajError> {
+        let mut samples = self.sample(dt)?;
+        if let Some(first) = samples.first_mut()
+            && first.q.len() == start.len()
+        {
+            first.q.copy_from_slice(start);
+        }
+        if let Some(last) = samples.last_mut()
+            && last.q.len() == end.len()
+        {
+            last.q.copy_from_slice(end);
+        }
+        Ok(samples)
+    }
+
     /// Samples every `dt` from 0 to T, the last one at T exactly (see [`sample_times`]); at
     /// most [`MAX_SAMPLES`] samples and [`MAX_SAMPLE_VALUES`] joint values.
     pub fn sample(&self, dt: f64) -> Result<Vec<Sample>, TrajError> {

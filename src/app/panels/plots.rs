@@ -2,7 +2,7 @@
 //! the speed and acceleration limits drawn.
 
 use egui::{Color32, ComboBox, Ui};
-use egui_plot::{HLine, Legend, Line, LineStyle, Plot, VLine};
+use egui_plot::{Corner, HLine, Legend, Line, LineStyle, Plot, VLine};
 
 use super::replay::rgba;
 use crate::app::replay::Replay;
@@ -89,7 +89,7 @@ impl Plots {
         let quantity = self.quantity;
         let dof = curves.first().map_or(0, |s| s.q.len());
         Plot::new("joint curves")
-            .legend(Legend::default())
+            .legend(Legend::default().position(Corner::LeftBottom))
             .x_axis_label("t (s)")
             .allow_scroll(false)
             .show(ui, |plot| {
@@ -104,7 +104,7 @@ impl Plots {
                 if let Some(limit) = limit {
                     for y in [limit, -limit] {
                         plot.hline(
-                            HLine::new("limit", y)
+                            HLine::new("", y)
                                 .color(Color32::GRAY)
                                 .style(LineStyle::dashed_loose()),
                         );
@@ -112,7 +112,7 @@ impl Plots {
                 }
                 if !curves.is_empty() {
                     plot.vline(
-                        VLine::new("replay", replay.t)
+                        VLine::new("", replay.t)
                             .color(rgba(palette::ACCENT))
                             .width(1.5),
                     );
