@@ -2,8 +2,8 @@
 
 use armviz::traj::{EndConditions, MAX_SAMPLES, Method, TrajError};
 
-/// A 10 KB `armviz traj` request of 1000 joints at dt = 1 µs asked for 10^6 samples of 1000
-/// joints (32 GB) and aborted on allocation failure; the sample limit now scales with the
+/// A 10 KB `armviz traj` request of 1000 joints at dt = 2 µs asked for 5·10^5 samples of 1000
+/// joints (16 GB) and aborted on allocation failure; the sample limit now scales with the
 /// joint count (6·10^6 values), so it is refused before anything is allocated.
 #[test]
 fn many_joints_at_a_tiny_dt_are_refused_before_allocating() {
@@ -12,7 +12,7 @@ fn many_joints_at_a_tiny_dt_are_refused_before_allocating() {
         let traj = method
             .build(&waypoints, &[1.0], &EndConditions::default())
             .expect("a valid trajectory");
-        match traj.sample(1e-6) {
+        match traj.sample(2e-6) {
             Err(TrajError::TooManySamples { max, .. }) => assert_eq!(max, 6000),
             other => panic!(
                 "{}: expected TooManySamples, got {:?}",
@@ -38,4 +38,115 @@ fn many_joints_at_a_tiny_dt_are_refused_before_allocating() {
     };
     assert_eq!(refused_max(6, 1e-6), Some(MAX_SAMPLES));
     assert_eq!(refused_max(7, 1.0 / 900_000.0), Some(857_142));
+}
+
+/// Random scene 273 of `tests/random_scenes.rs` (RRT-Connect, min-snap): after three
+/// insertion rounds the min-snap QP over durations 0.15–4.3 s stopped at clarabel's iteration
+/// limit and `Scene::plan` failed with "QP solver failed on joint 0: MaxIterations" although
+/// the path was proven. Smoothing now falls back to stopping at each waypoint.
+#[test]
+fn a_stalled_min_snap_qp_falls_back_to_stopping_at_each_waypoint() {
+    use armviz::collision::{CollisionWorld, balls};
+    use armviz::scene::builtin_robot;
+    use armviz::traj::{SmoothingOptions, allocate_durations, min_snap, smooth_proven};
+    // The QP that stalled: the shortened path of scene 273 after three rounds of insertion.
+    let path = scene_273_path();
+    let v = vec![1.0; 6];
+    let a = vec![2.0; 6];
+    let durations = allocate_durations(&path, &v, &a, 1e-3).expect("durations");
+    let stalled = min_snap(
+        &path,
+        &durations,
+        &EndConditions::default(),
+        &Default::default(),
+    );
+    assert!(
+        matches!(stalled, Err(TrajError::Solver { .. })),
+        "the QP solves now: {:?}",
+        stalled.map(|t| t.duration())
+    );
+    // With no obstacles, smoothing the same polyline must still return a trajectory.
+    let world = CollisionWorld::new(builtin_robot(), balls(&[]), &[], 0.01);
+    let options = SmoothingOptions {
+        method: Method::MinSnap,
+        v_max: v,
+        a_max: a,
+        max_rounds: 16,
+    };
+    let smoothed = smooth_proven(&world, &path, &options).expect("a fallback trajectory");
+    assert!(smoothed.stops_at_waypoints);
+    let end = smoothed.trajectory.eval(smoothed.trajectory.duration());
+    let goal = &path[path.len() - 1];
+    assert!(end.q.iter().zip(goal).all(|(a, b)| (a - b).abs() < 1e-12));
+    assert!(end.qd.iter().chain(&end.qdd).all(|v| v.abs() < 1e-9));
+}
+
+/// The waypoints of scene 273 (rrt-connect, seed 274) after three rounds of insertion.
+fn scene_273_path() -> Vec<Vec<f64>> {
+    vec![
+        vec![
+            -2.4822582181543877,
+            -3.1025032153934364,
+            -2.77300140998379,
+            2.575011687690164,
+            3.06013551626017,
+            -1.5078756874054762,
+        ],
+        vec![
+            1.0993754971421767,
+            0.7173299160252042,
+            -1.5797563393872067,
+            1.910240748477483,
+            1.3244304987016147,
+            -1.2747226706860113,
+        ],
+        vec![
+            1.140449196874925,
+            0.7613065983316679,
+            -1.5662850708818525,
+            1.9029011967624991,
+            1.3048375736796,
+            -1.2722386202228546,
+        ],
+        vec![
+            1.1609860467412993,
+            0.7832949394848998,
+            -1.5595494366291756,
+            1.8992314209050072,
+            1.2950411111685929,
+            -1.2709965949912763,
+        ],
+        vec![
+            1.1712544716744864,
+            0.7942891100615157,
+            -1.556181619502837,
+            1.8973965329762612,
+            1.2901428799130892,
+            -1.270375582375487,
+        ],
+        vec![
+            1.1815228966076736,
+            0.8052832806381316,
+            -1.5528138023764986,
+            1.8955616450475152,
+            1.2852446486575855,
+            -1.269754569759698,
+        ],
+        vec![
+            2.3726748806800453,
+            2.293885695158896,
+            -1.5600689398333014,
+            1.959709201451018,
+            0.8223809337753412,
+            -1.3565631299531038,
+        ],
+        vec![
+            2.720015842501804,
+            3.1045160637040463,
+            -2.531986842433064,
+            2.314170963360817,
+            0.3058687190294558,
+            -1.507293726546284,
+        ],
+    ]
 }

@@ -159,7 +159,8 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
         let Some(value) = value else { continue };
         let section: Table = [(key.to_string(), value)].into_iter().collect();
         out += &toml::to_string(&section).map_err(|e| format!("cannot encode `{key}`: {e}"))?;
-        if !out.ends_with("\n\n") {
+        // A blank line between sections; the two top-level keys stay together.
+        if key != "name" {
             out.push('\n');
         }
     }

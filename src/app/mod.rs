@@ -25,8 +25,8 @@ use state::Model;
 use viewport::Viewport;
 use worker::{Job, Worker};
 
-use crate::render::{Frame, OrbitCamera};
 use crate::render::scene_view::{SceneView, TreeStep, build_frame, default_camera};
+use crate::render::{Frame, OrbitCamera};
 use crate::scene::Scene;
 
 /// What `run` prints when there is no display to open a window on.
@@ -147,7 +147,10 @@ impl ArmvizApp {
             replay: Replay::default(),
             // A little further back than the snapshot camera: the viewport between the panels is
             // narrower than a snapshot's 4:3.
-            viewport: Viewport::new(OrbitCamera { distance: 2.8, ..default_camera() }),
+            viewport: Viewport::new(OrbitCamera {
+                distance: 2.5,
+                ..default_camera()
+            }),
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
             plots: Plots {
@@ -495,7 +498,7 @@ impl eframe::App for ArmvizApp {
             .show(ui, |ui| self.scene_panel(ui));
         Panel::right("motion panel")
             .resizable(true)
-            .default_size(300.0)
+            .default_size(330.0)
             .show(ui, |ui| self.motion_panel(ui));
         Panel::bottom("plots")
             .resizable(true)

@@ -115,11 +115,8 @@ fn editing_a_dh_value_changes_the_tool_readout() {
     let mut h = harness(seed());
     h.get_by_label("Robot").click();
     h.run();
-    let readout = |h: &Harness<'_, ArmvizApp>| {
-        h.get_by_label_contains("Tool  x")
-            .value()
-            .expect("a readout")
-    };
+    let readout =
+        |h: &Harness<'_, ArmvizApp>| h.get_by_label_contains("XYZ").value().expect("a readout");
     let before = readout(&h);
 
     h.get_by_label("joint 3 a").set_text_value_accesskit("0.5");

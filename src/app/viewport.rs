@@ -215,7 +215,7 @@ impl Viewport {
         painter.text(
             rect.left_bottom() + egui::vec2(10.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
-            "drag: orbit · right drag: pan · wheel: zoom · click a sphere: select · drag it: move (Shift: along an axis)",
+            "drag: orbit · right drag: pan · wheel: zoom · click or drag a sphere (Shift: along an axis)",
             egui::FontId::proportional(12.0),
             egui::Color32::from_gray(150),
         );

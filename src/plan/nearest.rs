@@ -5,6 +5,9 @@
 
 /// Points per leaf before it splits.
 const BUCKET: usize = 24;
+/// Up to this many points a linear scan beats the tree (`benches/planning.rs`: at 16 points
+/// 113 ns against 265 ns, even at 64, the tree ahead from 256).
+const LINEAR_BELOW: usize = 64;
 
 #[derive(Debug, Clone)]
 enum KdNode {
@@ -126,6 +129,9 @@ impl NearestIndex {
 
     /// The item nearest `q` and its squared distance; ties go to the earliest inserted.
     pub fn nearest(&self, q: &[f64]) -> Option<(u32, f64)> {
+        if self.items.len() <= LINEAR_BELOW {
+            return self.nearest_linear(q);
+        }
         self.nearest_k(q, 1, f64::INFINITY).into_iter().next()
     }
 

@@ -101,11 +101,23 @@ pub fn smooth_proven(
     let mut waypoints = polyline.to_vec();
     let mut checks = 0;
     let mut inserted = 0;
+    let mut rounds = options.max_rounds;
     for round in 0..=options.max_rounds {
         let durations = allocate_durations(&waypoints, &options.v_max, &options.a_max, 1e-3)?;
-        let built = options
+        let built = match options
             .method
-            .build(&waypoints, &durations, &EndConditions::default())?;
+            .build(&waypoints, &durations, &EndConditions::default())
+        {
+            Ok(built) => built,
+            // The min-snap QP can stall when durations differ widely (its piece weights go
+            // as (h_max / h)^7); the path is proven, so stop at each waypoint instead of
+            // failing the plan.
+            Err(TrajError::Solver { .. } | TrajError::Numerical(_)) => {
+                rounds = round;
+                break;
+            }
+            Err(e) => return Err(e),
+        };
         let (trajectory, _) = time_scale(&built, &options.v_max, &options.a_max)?;
         let proof = prove_trajectory(world, &trajectory);
         checks += proof.checks;
@@ -143,7 +155,7 @@ pub fn smooth_proven(
         trajectory,
         waypoints,
         inserted,
-        rounds: options.max_rounds,
+        rounds,
         stops_at_waypoints: true,
         checks,
     })

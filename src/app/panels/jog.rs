@@ -122,16 +122,14 @@ impl Pendant {
         let tool = model.scene.robot.tool_pose(&model.q);
         let p = tool.translation.vector * 1e3;
         let rpy = rpy_deg(&tool);
-        ui.label(
-            RichText::new(format!("Tool  x {:.1}  y {:.1}  z {:.1} mm", p.x, p.y, p.z)).monospace(),
-        );
-        ui.label(
-            RichText::new(format!(
-                "RPY   {:.1}  {:.1}  {:.1} °",
-                rpy[0], rpy[1], rpy[2]
-            ))
-            .monospace(),
-        );
+        // `+ 0.0` shows -0.0 as 0.0.
+        let row = |name: &str, v: [f64; 3], unit: &str| {
+            let [a, b, c] = v.map(|x| x + 0.0);
+            RichText::new(format!("{name} {a:7.1} {b:7.1} {c:7.1} {unit}")).monospace()
+        };
+        ui.label("Tool pose (world)");
+        ui.label(row("XYZ", [p.x, p.y, p.z], "mm"));
+        ui.label(row("RPY", rpy, "°"));
         ui.horizontal(|ui| {
             if ui.button("Set as start").clicked() {
                 let q = model.q.clone();

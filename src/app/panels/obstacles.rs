@@ -19,12 +19,10 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
         .show(ui, |ui| {
             for (k, ball) in model.scene.obstacles.iter().enumerate() {
                 let c = ball.center;
+                // Fixed width, so the panel keeps its size while an obstacle is dragged.
                 let text = format!(
-                    "#{k}  ({}, {}, {})  r {}",
-                    fmt_num(c[0], 3),
-                    fmt_num(c[1], 3),
-                    fmt_num(c[2], 3),
-                    fmt_num(ball.radius, 3)
+                    "#{k:<2} {:6.3} {:6.3} {:6.3}  r {:5.3}",
+                    c[0], c[1], c[2], ball.radius
                 );
                 let selected = model.selected == Some(k);
                 if ui

@@ -86,6 +86,13 @@ impl Plots {
             Quantity::Acceleration => Some(model.scene.trajectory.a_max),
             _ => None,
         };
+        if curves.is_empty() {
+            // Fill the panel: it keeps the size its content takes.
+            ui.centered_and_justified(|ui| {
+                ui.label("Plan to see the joint curves of the trajectory.")
+            });
+            return;
+        }
         let quantity = self.quantity;
         let dof = curves.first().map_or(0, |s| s.q.len());
         Plot::new("joint curves")
@@ -110,13 +117,11 @@ impl Plots {
                         );
                     }
                 }
-                if !curves.is_empty() {
-                    plot.vline(
-                        VLine::new("", replay.t)
-                            .color(rgba(palette::ACCENT))
-                            .width(1.5),
-                    );
-                }
+                plot.vline(
+                    VLine::new("", replay.t)
+                        .color(rgba(palette::ACCENT))
+                        .width(1.5),
+                );
             });
     }
 }
