@@ -3,8 +3,8 @@
 //! Layers, each depending only on those before it: [`robot`] (DH chains, FK, Jacobian, IK),
 //! [`collision`] (exact cylinder–ball distances, proven-free edges), [`plan`] (RRT family,
 //! event log, shortcutting), [`traj`] (min-jerk, min-snap, B-spline, Cartesian moves, proven
-//! smoothing), [`scene`] (TOML files, validation, built-in assets), [`render`] (wgpu), and
-//! [`cli`] (the commands of CONTRACT.md).
+//! smoothing), [`scene`] (TOML files, validation, built-in assets), [`render`] (wgpu),
+//! [`app`] (the eframe window) and [`cli`] (the commands of CONTRACT.md).
 //!
 //! ```
 //! use armviz::scene::builtin_scene;
@@ -20,6 +20,7 @@
 //! assert!(!planned.smoothed.stops_at_waypoints);
 //! ```
 
+pub mod app;
 pub mod cli;
 pub mod collision;
 pub mod plan;

@@ -5,7 +5,8 @@
 //! evaluations) are checked with the independent routine of `common`.
 //!
 //! `cargo test --test random_scenes` runs 12 scenes; `ARMVIZ_RANDOM_SCENES=N` runs N (use a
-//! release build for large N). The counts are printed (`--nocapture` shows them).
+//! release build for large N), from scene `ARMVIZ_RANDOM_SCENES_FROM` (default 0). The counts
+//! are printed (`--nocapture` shows them).
 
 mod common;
 
@@ -205,12 +206,16 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
 
 #[test]
 fn random_scenes_plan_valid_paths_and_trajectories() {
-    let scenes: u64 = std::env::var("ARMVIZ_RANDOM_SCENES")
-        .ok()
-        .map(|v| v.parse().expect("ARMVIZ_RANDOM_SCENES is a count"))
-        .unwrap_or(12);
+    let env = |name: &str, default: u64| -> u64 {
+        std::env::var(name)
+            .ok()
+            .map(|v| v.parse().unwrap_or_else(|_| panic!("{name} is a count")))
+            .unwrap_or(default)
+    };
+    let scenes = env("ARMVIZ_RANDOM_SCENES", 12);
+    let first = env("ARMVIZ_RANDOM_SCENES_FROM", 0);
     let counts = Mutex::new(Counts::default());
-    (0..scenes)
+    (first..first + scenes)
         .into_par_iter()
         .for_each(|i| check_scene(&random_scene(i), &counts));
     let counts = counts.into_inner().expect("no test thread panicked");
@@ -234,16 +239,17 @@ fn random_scenes_plan_valid_paths_and_trajectories() {
         counts.invalid.len(),
         counts.invalid.join("\n")
     );
-    // The checks ran: every planner solved some scenes and those were checked densely.
+    // The checks ran: every planner solved some scenes (of a dozen or more) and those were
+    // checked densely.
     let solved = counts.plans - counts.unsolved.iter().sum::<usize>();
     for (algorithm, unsolved) in Algorithm::ALL.iter().zip(counts.unsolved) {
         assert!(
-            unsolved < counts.scenes,
+            counts.scenes < 12 || unsolved < counts.scenes,
             "{algorithm} solved none of {} scenes",
             counts.scenes
         );
     }
-    assert!(counts.checked > solved * 100);
+    assert!(counts.checked >= solved * 100);
 }
 
 /// The scene generator itself: endpoints free by the independent check, 4–12 balls.

@@ -16,7 +16,7 @@ mod tests;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use egui::{CentralPanel, CollapsingHeader, Id, Modal, Panel, ScrollArea, Ui, ViewportCommand};
+use egui::{CentralPanel, CollapsingHeader, Panel, ScrollArea, Ui, ViewportCommand};
 
 use panels::planner::{self, Live};
 use panels::{jog::Pendant, plots::Plots, robot::RobotEditor};
@@ -236,8 +236,10 @@ impl ArmvizApp {
                 self.replay.start_trajectory();
             }
         } else {
-            self.replay
-                .start_tree(view.log().map_or(0, |l| l.iterations()));
+            let iterations = view.log().map_or(0, |l| l.iterations());
+            if iterations > 0 {
+                self.replay.start_tree(iterations);
+            }
             match &view.outcome {
                 Ok(_) => self.info(format!("planned in {:.0} ms", view.elapsed_ms)),
                 Err(message) => self.error(format!("planning failed: {message}")),
@@ -398,7 +400,7 @@ impl ArmvizApp {
                     }
                 });
             CollapsingHeader::new("Trajectory")
-                .default_open(false)
+                .default_open(true)
                 .show(ui, |ui| {
                     panels::trajectory::show(ui, &mut self.model);
                 });
@@ -418,59 +420,6 @@ impl ArmvizApp {
                     self.pendant.show(ui, &mut self.model, &mut self.replay);
                 });
         });
-    }
-
-    fn modals(&mut self, ctx: &egui::Context) {
-        if let Some(path) = self.recover.clone() {
-            Modal::new(Id::unique("recover autosave")).show(ctx, |ui| {
-                ui.heading("Recover unsaved changes?");
-                ui.label(format!(
-                    "An autosave from an earlier session is newer than the scene:\n{}",
-                    path.display()
-                ));
-                ui.horizontal(|ui| {
-                    if ui.button("Recover autosave").clicked() {
-                        self.recover = None;
-                        match files::open_scene(&path) {
-                            Ok(scene) => {
-                                let original = self.model.path.clone();
-                                self.model.replace(scene, original, true);
-                                self.info("recovered the autosave; save to keep it");
-                            }
-                            Err(e) => self.error(format!("cannot recover: {e}")),
-                        }
-                    }
-                    if ui.button("Discard it").clicked() {
-                        self.recover = None;
-                        self.drop_autosave();
-                    }
-                });
-            });
-        }
-        if self.confirm_quit {
-            Modal::new(Id::unique("confirm quit")).show(ctx, |ui| {
-                ui.heading("Unsaved changes");
-                ui.label("The scene has changes that are not saved.");
-                ui.horizontal(|ui| {
-                    if ui.button("Save and quit").clicked() {
-                        self.confirm_quit = false;
-                        if panels::files::save(self) {
-                            self.quit_confirmed = true;
-                            ctx.send_viewport_cmd(ViewportCommand::Close);
-                        }
-                    }
-                    if ui.button("Quit without saving").clicked() {
-                        self.confirm_quit = false;
-                        self.quit_confirmed = true;
-                        self.drop_autosave();
-                        ctx.send_viewport_cmd(ViewportCommand::Close);
-                    }
-                    if ui.button("Cancel").clicked() {
-                        self.confirm_quit = false;
-                    }
-                });
-            });
-        }
     }
 }
 
@@ -505,7 +454,7 @@ impl eframe::App for ArmvizApp {
             .default_size(210.0)
             .show(ui, |ui| self.plots.show(ui, &self.model, &self.replay));
         CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
-        self.modals(&ctx);
+        panels::dialogs::show(&ctx, self);
     }
 
     fn on_exit(&mut self) {

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use egui::accesskit::Role;
-use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
+use egui_kittest::{Harness, SnapshotOptions};
 
 use super::replay::Mode;
 use super::{ArmvizApp, Startup};
@@ -84,6 +84,24 @@ fn plan_grows_a_tree_that_the_replay_slider_spans() {
         .accesskit_node();
     assert_eq!(slider.min_numeric_value(), Some(0.0));
     assert_eq!(slider.max_numeric_value(), Some((iterations - 1) as f64));
+
+    // An edit after planning marks the plan outdated instead of changing it.
+    h.get_by_label("Add obstacle").click();
+    h.run();
+    assert!(h.state().model.plan_outdated());
+    assert!(
+        h.query_by_label_contains("outdated: the scene was edited")
+            .is_some()
+    );
+    assert_eq!(
+        h.state()
+            .model
+            .plan
+            .as_ref()
+            .and_then(|p| p.log())
+            .map(|l| l.iterations()),
+        Some(iterations)
+    );
 }
 
 #[test]
@@ -241,5 +259,26 @@ fn window_snapshot() {
         let rect = h.get_by_label_contains(text).rect();
         h.mask(rect);
     }
-    h.snapshot("app_window");
+    // Vulkan (lavapipe) and GL (llvmpipe) rasterise a couple of hundred edge pixels
+    // differently; any change to the layout or the scene differs in far more.
+    let options = SnapshotOptions::new().max_failed_pixels(500);
+    h.snapshot_options("app_window", &options);
+}
+
+#[test]
+fn saved_toml_reads_back_for_every_goal_kind() {
+    let mut scene = seed();
+    scene.planner.step = 0.37_f64.to_radians();
+    scene.planner.goal_bias = Some(0.1);
+    for goal in [
+        None,
+        Some(Goal::Joints(vec![0.1, -0.2, 0.3, 0.0, 0.5, -0.6])),
+        Some(Goal::Pose(crate::robot::touch_pose([0.5, 0.1, 0.6]))),
+        Some(Goal::Target(4)),
+    ] {
+        scene.goal = goal;
+        let text = super::files::scene_toml(&scene).expect("encodes");
+        let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
+        assert_eq!(back, scene, "{text}");
+    }
 }

@@ -179,8 +179,10 @@ impl Viewport {
                 && c.is_finite()
             {
                 let k = grab.obstacle;
-                if center(model, k) != Some(c) {
-                    model.edit(|s| s.obstacles[k].center = [c.x as f64, c.y as f64, c.z as f64]);
+                if center(model, k).is_some_and(|old| old != c) {
+                    // Picking works in f32; snapping to 0.1 mm keeps saved files readable.
+                    let moved = [c.x, c.y, c.z].map(|v| (f64::from(v) * 1e4).round() / 1e4);
+                    model.edit(|s| s.obstacles[k].center = moved);
                     out.moved = true;
                 }
             }

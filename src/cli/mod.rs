@@ -187,12 +187,11 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
     }
 }
 
-fn gui(scene: Option<PathBuf>) -> Result<(), CliError> {
-    let scene = scene_or_seed(scene.as_ref())?;
-    Err(CliError::job(format!(
-        "the window is not built yet; scene `{}` is valid. Use `armviz fk|check|ik` meanwhile",
-        scene.name
-    )))
+fn gui(path: Option<PathBuf>) -> Result<(), CliError> {
+    let scene = scene_or_seed(path.as_ref())?;
+    // A built-in scene's name is not a file to save back to.
+    let file = path.filter(|p| p.exists());
+    crate::app::run(scene, file).map_err(CliError::job)
 }
 
 /// Runs the command line and returns the process exit status.

@@ -127,7 +127,7 @@ impl Pendant {
             let [a, b, c] = v.map(|x| x + 0.0);
             RichText::new(format!("{name} {a:7.1} {b:7.1} {c:7.1} {unit}")).monospace()
         };
-        ui.label("Tool pose (world)");
+        ui.label("Pendant tool pose (world)");
         ui.label(row("XYZ", [p.x, p.y, p.z], "mm"));
         ui.label(row("RPY", rpy, "°"));
         ui.horizontal(|ui| {

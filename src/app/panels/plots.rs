@@ -2,7 +2,7 @@
 //! the speed and acceleration limits drawn.
 
 use egui::{Color32, ComboBox, Ui};
-use egui_plot::{Corner, HLine, Legend, Line, LineStyle, Plot, VLine};
+use egui_plot::{HLine, Line, LineStyle, Plot, VLine};
 
 use super::replay::rgba;
 use crate::app::replay::Replay;
@@ -61,6 +61,11 @@ pub struct Plots {
 
 impl Plots {
     pub fn show(&mut self, ui: &mut Ui, model: &Model, replay: &Replay) {
+        let limit = match self.quantity {
+            Quantity::Velocity => Some(model.scene.trajectory.v_max),
+            Quantity::Acceleration => Some(model.scene.trajectory.a_max),
+            _ => None,
+        };
         ui.horizontal(|ui| {
             let label = ui.label("Plot");
             ComboBox::from_id_salt("plot quantity")
@@ -72,6 +77,17 @@ impl Plots {
                 })
                 .response
                 .labelled_by(label.id);
+            // The joints' colours, in place of a legend that would cover the curves.
+            let dof = model.scene.robot.dof();
+            for j in 0..dof {
+                ui.colored_label(
+                    JOINT_COLORS[j % JOINT_COLORS.len()],
+                    format!("— q{}", j + 1),
+                );
+            }
+            if let Some(limit) = limit {
+                ui.weak(format!("dashed: ±{limit} limit"));
+            }
             if model.plan_outdated() {
                 ui.colored_label(super::WARN_COLOR, "outdated plan");
             }
@@ -81,11 +97,6 @@ impl Plots {
             .as_ref()
             .map(|p| p.curves.as_slice())
             .unwrap_or_default();
-        let limit = match self.quantity {
-            Quantity::Velocity => Some(model.scene.trajectory.v_max),
-            Quantity::Acceleration => Some(model.scene.trajectory.a_max),
-            _ => None,
-        };
         if curves.is_empty() {
             // Fill the panel: it keeps the size its content takes.
             ui.centered_and_justified(|ui| {
@@ -96,7 +107,6 @@ impl Plots {
         let quantity = self.quantity;
         let dof = curves.first().map_or(0, |s| s.q.len());
         Plot::new("joint curves")
-            .legend(Legend::default().position(Corner::LeftBottom))
             .x_axis_label("t (s)")
             .allow_scroll(false)
             .show(ui, |plot| {

@@ -26,8 +26,9 @@ struct Cell {
 impl Cell {
     fn new(si: f64, unit: Unit) -> Self {
         let shown = match unit {
-            Unit::Metre => fmt_num(si, 5),
-            Unit::Degree => fmt_num(si.to_degrees(), 4),
+            // Rounded to fit the cell; the exact value is kept until the cell is edited.
+            Unit::Metre => fmt_num(si, 4),
+            Unit::Degree => fmt_num(si.to_degrees(), 3),
         };
         Self {
             text: shown,
@@ -39,11 +40,21 @@ impl Cell {
     /// Shows the cell; true when its text changed.
     fn show(&mut self, ui: &mut Ui, name: &str, flagged: bool) -> bool {
         let bad = flagged || self.value.is_none();
-        let mut edit = TextEdit::singleline(&mut self.text).desired_width(46.0);
+        let mut edit = TextEdit::singleline(&mut self.text);
         if bad {
             edit = edit.text_color(ERROR_COLOR);
         }
-        let changed = ui.add(edit).accessible_name(name).changed();
+        // Sized explicitly: a grid cell would otherwise cap it at the column's last width.
+        let size = [54.0, ui.spacing().interact_size.y];
+        let mut response = ui.add_sized(size, edit);
+        if let Some(v) = self.value {
+            let unit = match self.unit {
+                Unit::Metre => "m",
+                Unit::Degree => "rad",
+            };
+            response = response.on_hover_text(format!("{v} {unit}"));
+        }
+        let changed = response.accessible_name(name).changed();
         if changed {
             self.value = self
                 .text
@@ -161,15 +172,20 @@ impl RobotEditor {
             changed |= before != self.convention;
         });
 
-        ui.label("Base: translation (m), roll/pitch/yaw (°)");
-        ui.horizontal(|ui| {
+        ui.label(RichText::new("Base: translation (m), roll/pitch/yaw (°)").strong());
+        Grid::new("base").spacing([4.0, 2.0]).show(ui, |ui| {
+            for name in BASE_FIELDS {
+                ui.label(name);
+            }
+            ui.end_row();
             for (i, cell) in self.base.iter_mut().enumerate() {
                 let name = format!("base {}", BASE_FIELDS[i]);
                 changed |= cell.show(ui, &name, flagged == Some(Spot::Base(i)));
             }
+            ui.end_row();
         });
 
-        ui.label(RichText::new("DH table: angles in degrees, lengths in metres").small());
+        ui.label(RichText::new("DH table (degrees, metres)").strong());
         Grid::new("dh table")
             .striped(true)
             .spacing([4.0, 2.0])
