@@ -150,3 +150,74 @@ fn scene_273_path() -> Vec<Vec<f64>> {
         ],
     ]
 }
+
+/// Runs the binary with `stdin`; returns the exit code and stderr.
+fn armviz(args: &[&str], stdin: &str) -> (Option<i32>, String) {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armviz"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let _ = child
+        .stdin
+        .take()
+        .expect("piped")
+        .write_all(stdin.as_bytes());
+    let out = child.wait_with_output().expect("the binary finishes");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch_file(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("armviz-regressions-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("scratch file");
+    path.to_str().expect("utf-8").to_string()
+}
+
+/// Found by the `jsonl` and `traj_request` fuzz targets: serde's "unknown field" message
+/// quotes the key, and a JSON `\n` escape in it printed a two-line error. The same held for
+/// a scene's planner name, method name or scene name (TOML escapes). Every failure is one
+/// line (CONTRACT.md): line breaks are now escaped.
+#[test]
+fn messages_quoting_user_text_stay_one_line() {
+    let one_line = |(code, err): (Option<i32>, String), needle: &str| {
+        assert_eq!(code, Some(2), "{err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err:?}");
+        assert!(err.contains(needle), "expected `{needle}` in {err:?}");
+    };
+    one_line(
+        armviz(&["check"], "{\"clear\\nce\":1}\n"),
+        "unknown field `clear\\nce`",
+    );
+    let request = scratch_file(
+        "request.json",
+        "{\"waypoints\":[[0],[1]],\"durations\":[1],\"dt\":0.1,\"meth\\nod\":1}",
+    );
+    one_line(armviz(&["traj", &request], ""), "unknown field `meth\\nod`");
+    let request = scratch_file(
+        "method.json",
+        "{\"waypoints\":[[0],[1]],\"durations\":[1],\"dt\":0.1,\"method\":\"min\\njerk\"}",
+    );
+    one_line(
+        armviz(&["traj", &request], ""),
+        "unknown method `min\\njerk`",
+    );
+    let scene = scratch_file("planner.toml", "[planner]\nalgorithm = \"rrt\\nx\"\n");
+    one_line(
+        armviz(&["plan", &scene], ""),
+        "planner.algorithm: unknown planner `rrt\\nx`",
+    );
+    let scene = scratch_file("name.toml", "name = \"two\\nlines\"\n");
+    one_line(
+        armviz(&["plan", &scene], ""),
+        "scene `two\\nlines` has no [goal]",
+    );
+}

@@ -238,6 +238,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     if let Err(e) = run(text) {
-        common::assert_one_line(&e);
+        // `src/cli/traj.rs` escapes line breaks in every message it prints.
+        common::assert_one_line(&armviz::scene::one_line(&e));
     }
 });

@@ -7,6 +7,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::CliError;
+use crate::scene::one_line;
 
 /// What one input line produced.
 pub enum LineOutcome<T> {
@@ -35,10 +36,12 @@ where
         if line.trim().is_empty() {
             continue;
         }
-        let request: In = serde_json::from_str(&line)
-            .map_err(|e| CliError::input(format!("stdin:{number}: {e}")))?;
-        let outcome =
-            handle(request).map_err(|e| CliError::input(format!("stdin:{number}: {e}")))?;
+        // serde's messages quote the line's text (`\n` escapes included): keep them one line.
+        let request: In = serde_json::from_str(&line).map_err(|e| {
+            CliError::input(format!("stdin:{number}: {}", one_line(&e.to_string())))
+        })?;
+        let outcome = handle(request)
+            .map_err(|e| CliError::input(format!("stdin:{number}: {}", one_line(&e))))?;
         let value = match outcome {
             LineOutcome::Output(v) => v,
             LineOutcome::Failed(v, reason) => {

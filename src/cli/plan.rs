@@ -124,7 +124,13 @@ pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
     let scene = load_with_overrides(args)?;
     let planned = scene.plan().map_err(|PlanError { failure, .. }| CliError {
         code: failure.exit_code(),
-        message: format!("{}: {}", args.scene.display(), failure.describe(&scene)),
+        // The description may quote the scene's own text (its name): one line.
+        message: crate::scene::one_line(&format!(
+            "{}: {}",
+            args.scene.display(),
+            failure.describe(&scene)
+        ))
+        .into_owned(),
     })?;
     let text = to_json(&scene, &planned, args.timings)?;
     match &args.out {

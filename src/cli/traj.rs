@@ -79,6 +79,14 @@ fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, String> {
 }
 
 pub fn traj(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError> {
+    // Messages may quote the request's text (an unknown key, a method name): one line.
+    run(request_path, scene).map_err(|e| CliError {
+        message: crate::scene::one_line(&e.message).into_owned(),
+        ..e
+    })
+}
+
+fn run(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError> {
     let name = request_path.display().to_string();
     let text = std::fs::read_to_string(request_path)
         .map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
