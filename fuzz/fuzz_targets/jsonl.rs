@@ -81,9 +81,15 @@ fn fk(scene: &Scene, line: &str) -> Result<String, String> {
     joint_vector(&req.q, robot.dof(), "q")?;
     let frames = robot.fk(&req.q);
     let jac = robot.jacobian_from_frames(&frames);
-    assert!(frames.iter().all(|f| f.to_homogeneous().iter().all(|v| v.is_finite())));
+    assert!(
+        frames
+            .iter()
+            .all(|f| f.to_homogeneous().iter().all(|v| v.is_finite()))
+    );
     assert!(jac.iter().all(|v| v.is_finite()));
-    let rows: Vec<Vec<f64>> = (0..6).map(|r| jac.row(r).iter().copied().collect()).collect();
+    let rows: Vec<Vec<f64>> = (0..6)
+        .map(|r| jac.row(r).iter().copied().collect())
+        .collect();
     Ok(serde_json::to_string(&rows).expect("serialises"))
 }
 
@@ -139,7 +145,11 @@ fn check(scene: &Scene, line: &str) -> Result<String, String> {
             "a ball at {center:?} (radius {radius}) is reported colliding: {p:?}"
         );
     }
-    let answer = (report.min_distance(), report.collides(), report.colliding.len());
+    let answer = (
+        report.min_distance(),
+        report.collides(),
+        report.colliding.len(),
+    );
     Ok(serde_json::to_string(&answer).expect("serialises"))
 }
 
@@ -168,13 +178,21 @@ fn ik(scene: &Scene, line: &str) -> Result<String, String> {
         rotation,
     );
     let solutions = solve_ik(robot, &target, &near);
-    let d = |s: &[f64]| s.iter().zip(&near).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+    let d = |s: &[f64]| {
+        s.iter()
+            .zip(&near)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+    };
     for s in &solutions {
         assert!(robot.within_limits(s));
         let (p, r) = pose_error(robot, s, &target);
         assert!(p.norm() <= 1e-9 && r.norm() <= 1e-9, "residual {p} {r}");
     }
-    assert!(solutions.windows(2).all(|w| d(&w[0]) <= d(&w[1])), "not nearest first");
+    assert!(
+        solutions.windows(2).all(|w| d(&w[0]) <= d(&w[1])),
+        "not nearest first"
+    );
     Ok(serde_json::to_string(&solutions).expect("serialises"))
 }
 

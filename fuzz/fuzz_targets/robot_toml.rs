@@ -45,7 +45,10 @@ fuzz_target!(|data: &[u8]| {
     for s in &solutions {
         assert!(robot.within_limits(s), "solution outside the limits: {s:?}");
         let (p, r) = pose_error(&robot, s, &tool);
-        assert!(p.norm() <= 1e-9 * scale && r.norm() <= 1e-9, "residual {p} {r}");
+        assert!(
+            p.norm() <= 1e-9 * scale && r.norm() <= 1e-9,
+            "residual {p} {r}"
+        );
     }
     let ball = Ball {
         center: tool.translation.vector.into(),
@@ -53,7 +56,11 @@ fuzz_target!(|data: &[u8]| {
     };
     let world = CollisionWorld::new(robot, balls(&[ball]), &[], 0.01);
     let report = world.check(&low);
-    assert!(report.min_distance().is_none_or(|d| d.is_finite() && d >= 0.0));
+    assert!(
+        report
+            .min_distance()
+            .is_none_or(|d| d.is_finite() && d >= 0.0)
+    );
     let edge = world.prove_edge(&low, &mid, &mut EdgeScratch::default());
     assert!(edge.checks <= (1 << 16) + 2, "{} checks", edge.checks);
 });

@@ -26,7 +26,12 @@ fuzz_target!(|data: &[u8]| {
     assert_eq!(scene.start.len(), dof);
     assert!(scene.robot.within_limits(&scene.start));
     assert!(scene.obstacles.len() <= MAX_OBSTACLES);
-    assert!(scene.obstacles.iter().all(|b| b.radius > 0.0 && b.radius <= MAX_LENGTH));
+    assert!(
+        scene
+            .obstacles
+            .iter()
+            .all(|b| b.radius > 0.0 && b.radius <= MAX_LENGTH)
+    );
     assert!(scene.clearance >= 0.0 && scene.clearance.is_finite());
     assert!((1..=MAX_ITERATIONS).contains(&scene.planner.max_iterations));
     assert!(scene.trajectory.dt >= MIN_DT && scene.trajectory.dt.is_finite());

@@ -18,9 +18,8 @@ use std::sync::OnceLock;
 use armviz::robot::solve_ik;
 use armviz::scene::{Scene, builtin_scene};
 use armviz::traj::{
-    CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, Method, MinSnapOptions,
-    MoveLOptions, TimeLaw, TrajError, allocate_durations, min_snap, move_l, sample_times,
-    time_scale,
+    CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, Method, MinSnapOptions, MoveLOptions,
+    TimeLaw, TrajError, allocate_durations, min_snap, move_l, sample_times, time_scale,
 };
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{Isometry3, IsometryMatrix3, Matrix3, Rotation3, Translation3, UnitQuaternion};
@@ -167,7 +166,10 @@ fn joint_space(
     let (first, last) = (&samples[0], &samples[samples.len() - 1]);
     assert_eq!(first.t, 0.0);
     assert_eq!(last.t, total);
-    assert!(samples.windows(2).all(|w| w[0].t < w[1].t), "times not increasing");
+    assert!(
+        samples.windows(2).all(|w| w[0].t < w[1].t),
+        "times not increasing"
+    );
     let json = serde_json::to_string(&samples).expect("serialises");
     assert!(!json.contains("null"), "a sample value is not finite");
     Ok(())
@@ -229,7 +231,10 @@ fn cartesian(request: &TrajRequest, poses: &[PoseRequest]) -> Result<(), String>
     }
     // The sampler's own times agree with what was tracked.
     let end = samples[samples.len() - 1].t;
-    assert_eq!(sample_times(end, request.dt).map(|t| t.len()).ok(), Some(samples.len()));
+    assert_eq!(
+        sample_times(end, request.dt).map(|t| t.len()).ok(),
+        Some(samples.len())
+    );
     Ok(())
 }
 

@@ -142,14 +142,21 @@ pub fn smooth_proven(
         inserted += 1;
     }
     let trajectory = stop_at_each(&waypoints, options)?;
-    let proof = prove_trajectory(world, &trajectory);
-    checks += proof.checks;
-    if !proof.is_free() {
-        // Each piece runs on its straight proven segment, so this cannot happen unless the
-        // polyline itself was not proven.
-        return Err(TrajError::Unsupported(
-            "the polyline given to smoothing is not collision-free",
-        ));
+    // Each piece is a rest-to-rest min-jerk move along one straight segment (monotone in the
+    // segment's parameter), so its configurations are exactly the segment's and the edge
+    // proof covers it. The cover in time would bound the speed by its peak (15/8 of the
+    // mean) and can run out of checks near a grazing contact that the edge proof resolves.
+    let mut scratch = EdgeScratch::default();
+    for pair in waypoints.windows(2) {
+        let report = world.prove_edge(&pair[0], &pair[1], &mut scratch);
+        checks += u64::from(report.checks);
+        if !report.is_free() {
+            // Sub-segments of proven edges: this cannot happen unless the polyline itself
+            // was not proven.
+            return Err(TrajError::Unsupported(
+                "the polyline given to smoothing is not collision-free",
+            ));
+        }
     }
     Ok(Smoothed {
         trajectory,
