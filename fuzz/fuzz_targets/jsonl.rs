@@ -1,189 +1,98 @@
-//! The JSON Lines of `armviz fk`, `check` and `ik` on the built-in seed scene. The first byte
-//! picks the command, the rest is the lines. The handlers in `src/cli` are private, so the
-//! request shapes are copied here verbatim (`deny_unknown_fields` included) and each line
-//! runs the same validation and library calls as `src/cli/{kinematics,check}.rs`; the
-//! answers are serialised as the commands do. No panic; a bad line is a one-line error; the
-//! answers keep their promises.
+//! The JSON Lines of `armviz fk`, `check` and `ik` on the built-in seed scene, through the
+//! commands' own `armviz::cli::LineAnswerer`. The first byte picks the command, the rest is
+//! the lines. No panic; a bad line is a one-line error; each answer is one line of JSON that
+//! keeps the command's promises (read back from the JSON, as a client would).
 
 #![no_main]
 
 #[path = "common.rs"]
 mod common;
 
-use armviz::collision::{Ball, CollisionWorld, balls};
-use armviz::robot::ik::pose_error;
-use armviz::robot::{Pose, solve_ik};
-use armviz::scene::{Scene, builtin_scene};
 use std::sync::OnceLock;
 
+use armviz::cli::{LineAnswerer, LineCommand};
+use armviz::robot::Pose;
+use armviz::robot::ik::pose_error;
+use armviz::scene::{Scene, builtin_scene};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{Matrix3, Rotation3, Translation3};
-use serde::Deserialize;
+use serde_json::Value;
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct FkRequest {
-    q: Vec<f64>,
+fn numbers(value: &Value) -> Vec<f64> {
+    let list = value.as_array().expect("an array");
+    list.iter().map(|v| v.as_f64().expect("a number")).collect()
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CheckRequest {
-    q: Vec<f64>,
-    obstacles: Option<Vec<BallRequest>>,
-    clearance: Option<f64>,
+/// A key that is present and not null (serde reads null as an absent optional key).
+fn present<'a>(value: &'a Value, key: &str) -> Option<&'a Value> {
+    value.get(key).filter(|v| !v.is_null())
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BallRequest {
-    center: [f64; 3],
-    radius: f64,
+fn fk(scene: &Scene, answer: &Value) {
+    let frames = answer["frames"].as_array().expect("frames");
+    assert_eq!(frames.len(), scene.robot.dof());
+    assert!(frames.iter().all(|f| numbers(f).len() == 16));
+    let rows = answer["jacobian"].as_array().expect("jacobian");
+    assert_eq!(rows.len(), 6);
+    assert!(rows.iter().all(|r| numbers(r).len() == scene.robot.dof()));
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct IkRequest {
-    position: [f64; 3],
-    rotation: [[f64; 3]; 3],
-    near: Option<Vec<f64>>,
-}
-
-/// `src/cli/jsonl.rs::joint_vector`.
-fn joint_vector(q: &[f64], dof: usize, key: &str) -> Result<(), String> {
-    if q.len() != dof {
-        return Err(format!(
-            "{key} has {} values, the robot has {dof} joints",
-            q.len()
-        ));
-    }
-    if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(format!("{key}[{j}] = {v} is not a finite number"));
-    }
-    Ok(())
-}
-
-/// `src/cli/kinematics.rs::rotation_from_rows`.
-fn rotation_from_rows(rows: &[[f64; 3]; 3]) -> Result<Rotation3<f64>, String> {
-    let m = Matrix3::from_fn(|r, c| rows[r][c]);
-    if m.iter().any(|v| !v.is_finite()) {
-        return Err("rotation has a non-finite entry".into());
-    }
-    if (m * m.transpose() - Matrix3::identity()).norm() > 1e-6 || m.determinant() <= 0.0 {
-        return Err("rotation is not a rotation matrix (orthonormal rows, det = +1)".into());
-    }
-    Ok(Rotation3::from_matrix_unchecked(m))
-}
-
-fn fk(scene: &Scene, line: &str) -> Result<String, String> {
-    let req: FkRequest = serde_json::from_str(line).map_err(|e| e.to_string())?;
-    let robot = &scene.robot;
-    joint_vector(&req.q, robot.dof(), "q")?;
-    let frames = robot.fk(&req.q);
-    let jac = robot.jacobian_from_frames(&frames);
-    assert!(
-        frames
+fn check(scene: &Scene, request: &Value, answer: &Value) {
+    let clearance = request["clearance"].as_f64().unwrap_or(scene.clearance);
+    let balls: Vec<([f64; 3], f64)> = match present(request, "obstacles") {
+        Some(list) => list
+            .as_array()
+            .expect("obstacles")
             .iter()
-            .all(|f| f.to_homogeneous().iter().all(|v| v.is_finite()))
-    );
-    assert!(jac.iter().all(|v| v.is_finite()));
-    let rows: Vec<Vec<f64>> = (0..6)
-        .map(|r| jac.row(r).iter().copied().collect())
-        .collect();
-    Ok(serde_json::to_string(&rows).expect("serialises"))
-}
-
-fn check(scene: &Scene, line: &str) -> Result<String, String> {
-    let req: CheckRequest = serde_json::from_str(line).map_err(|e| e.to_string())?;
-    joint_vector(&req.q, scene.robot.dof(), "q")?;
-    let clearance = match req.clearance {
-        Some(c) if !c.is_finite() || c < 0.0 => {
-            return Err(format!("clearance = {c} must be a finite number >= 0"));
-        }
-        Some(c) => c,
-        None => scene.clearance,
+            .map(|b| {
+                let c = numbers(&b["center"]);
+                ([c[0], c[1], c[2]], b["radius"].as_f64().expect("radius"))
+            })
+            .collect(),
+        None => scene.obstacles.iter().map(|b| (b.center, b.radius)).collect(),
     };
-    let world = match &req.obstacles {
-        None => CollisionWorld::new(
-            scene.robot.clone(),
-            balls(&scene.obstacles),
-            &scene.ignored_obstacles(),
-            clearance,
-        ),
-        Some(list) => {
-            let mut out = Vec::with_capacity(list.len());
-            for (i, b) in list.iter().enumerate() {
-                if b.center.iter().any(|v| !v.is_finite()) {
-                    return Err(format!("obstacles[{i}].center is not finite"));
-                }
-                if !b.radius.is_finite() || b.radius <= 0.0 {
-                    return Err(format!("obstacles[{i}].radius = {} must be > 0", b.radius));
-                }
-                out.push(Ball {
-                    center: b.center,
-                    radius: b.radius,
-                });
-            }
-            CollisionWorld::new(scene.robot.clone(), balls(&out), &[], clearance)
-        }
-    };
-    let report = world.check(&req.q);
-    let count = world.obstacles().len();
-    if let Some(pair) = report.closest {
-        // Huge coordinates may overflow to an infinite distance, never to NaN or below 0.
-        assert!(pair.distance >= 0.0, "distance {}", pair.distance);
-        assert!(pair.obstacle < count && pair.cylinder < world.cylinder_count());
+    let colliding = answer["colliding"].as_array().expect("colliding");
+    assert_eq!(answer["collides"].as_bool(), Some(!colliding.is_empty()));
+    // Huge coordinates may overflow to an infinite distance (JSON null), never below 0.
+    if let Some(d) = answer["min_distance"].as_f64() {
+        assert!(d >= 0.0, "min_distance {d}");
     }
-    assert_eq!(report.collides(), !report.colliding.is_empty());
-    assert!(report.colliding.iter().all(|p| p.distance < clearance));
-    // A ball far beyond the arm's reach (about 1 m) never collides, however far it is.
-    for p in &report.colliding {
-        let Ball { center, radius } = list_ball(&world, p.obstacle);
+    for pair in colliding {
+        let obstacle = pair["obstacle"].as_u64().expect("obstacle") as usize;
+        let distance = pair["distance"].as_f64().expect("finite distance");
+        assert!(obstacle < balls.len() && distance >= 0.0 && distance < clearance);
+        // A ball far beyond the arm's reach (about 1 m) never collides, however far it is.
+        let (center, radius) = balls[obstacle];
         let far = center.iter().map(|v| v * v).sum::<f64>().sqrt() - radius;
-        assert!(
-            !(far > clearance + 100.0),
-            "a ball at {center:?} (radius {radius}) is reported colliding: {p:?}"
-        );
-    }
-    let answer = (
-        report.min_distance(),
-        report.collides(),
-        report.colliding.len(),
-    );
-    Ok(serde_json::to_string(&answer).expect("serialises"))
-}
-
-fn list_ball(world: &CollisionWorld, index: usize) -> Ball {
-    match world.obstacles()[index] {
-        armviz::collision::Obstacle::Ball(b) => b,
+        assert!(!(far > clearance + 100.0), "a far ball collides: {pair}");
     }
 }
 
-fn ik(scene: &Scene, line: &str) -> Result<String, String> {
-    let req: IkRequest = serde_json::from_str(line).map_err(|e| e.to_string())?;
+fn ik(scene: &Scene, request: &Value, answer: &Value, failed: bool) {
     let robot = &scene.robot;
-    if req.position.iter().any(|v| !v.is_finite()) {
-        return Err("position has a non-finite entry".into());
-    }
-    let rotation = rotation_from_rows(&req.rotation)?;
-    let near = match req.near {
-        Some(near) => {
-            joint_vector(&near, robot.dof(), "near")?;
-            near
-        }
+    let p = numbers(&request["position"]);
+    let rows: Vec<Vec<f64>> = request["rotation"]
+        .as_array()
+        .expect("rotation")
+        .iter()
+        .map(numbers)
+        .collect();
+    let target = Pose::from_parts(
+        Translation3::new(p[0], p[1], p[2]),
+        Rotation3::from_matrix_unchecked(Matrix3::from_fn(|r, c| rows[r][c])),
+    );
+    let near = match present(request, "near") {
+        Some(near) => numbers(near),
         None => scene.start.clone(),
     };
-    let target = Pose::from_parts(
-        Translation3::new(req.position[0], req.position[1], req.position[2]),
-        rotation,
-    );
-    let solutions = solve_ik(robot, &target, &near);
-    let d = |s: &[f64]| {
-        s.iter()
-            .zip(&near)
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-    };
+    let solutions: Vec<Vec<f64>> = answer["solutions"]
+        .as_array()
+        .expect("solutions")
+        .iter()
+        .map(numbers)
+        .collect();
+    assert_eq!(failed, solutions.is_empty());
+    let d = |s: &[f64]| s.iter().zip(&near).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
     for s in &solutions {
         assert!(robot.within_limits(s));
         let (p, r) = pose_error(robot, s, &target);
@@ -193,11 +102,10 @@ fn ik(scene: &Scene, line: &str) -> Result<String, String> {
         solutions.windows(2).all(|w| d(&w[0]) <= d(&w[1])),
         "not nearest first"
     );
-    Ok(serde_json::to_string(&solutions).expect("serialises"))
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&command, rest)) = data.split_first() else {
+    let Some((&selector, rest)) = data.split_first() else {
         return;
     };
     let Some(text) = common::text(rest) else {
@@ -205,22 +113,28 @@ fuzz_target!(|data: &[u8]| {
     };
     static SCENE: OnceLock<Scene> = OnceLock::new();
     let scene = SCENE.get_or_init(|| builtin_scene("seed").expect("built in"));
-    let handle = match command % 3 {
-        0 => fk,
-        1 => check,
-        _ => ik,
+    let command = match selector % 3 {
+        0 => LineCommand::Fk,
+        1 => LineCommand::Check,
+        _ => LineCommand::Ik,
     };
-    for line in text.lines() {
-        if line.trim().is_empty() {
-            continue;
+    let answerer = LineAnswerer::new(command, scene);
+    // The command's loop: stdin's lines, blank ones skipped, stop at the first bad one.
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let answer = match answerer.answer(line) {
+            Ok(answer) => answer,
+            Err(e) => return common::assert_one_line(&e),
+        };
+        assert!(!answer.json.contains('\n'));
+        if let Some(reason) = &answer.failure {
+            common::assert_one_line(reason);
         }
-        match handle(scene, line) {
-            Ok(answer) => assert!(!answer.contains('\n')),
-            Err(e) => {
-                // `src/cli/jsonl.rs` escapes line breaks in every message it prints.
-                common::assert_one_line(&armviz::scene::one_line(&e));
-                break;
-            }
+        let request: Value = serde_json::from_str(line).expect("an accepted line is JSON");
+        let value: Value = serde_json::from_str(&answer.json).expect("the answer is JSON");
+        match command {
+            LineCommand::Fk => fk(scene, &value),
+            LineCommand::Check => check(scene, &request, &value),
+            LineCommand::Ik => ik(scene, &request, &value, answer.failure.is_some()),
         }
     }
 });

@@ -2,14 +2,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::CliError;
-use super::jsonl::{LineOutcome, joint_vector, process};
+use super::jsonl::{LineAnswer, joint_vector};
 use crate::collision::{Ball, CollisionWorld, PairDistance};
 use crate::scene::Scene;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct CheckRequest {
+pub(super) struct CheckRequest {
     q: Vec<f64>,
     obstacles: Option<Vec<BallRequest>>,
     clearance: Option<f64>,
@@ -55,57 +54,60 @@ struct CheckAnswer {
     colliding: Vec<PairWithDistance>,
 }
 
-pub fn check(scene: &Scene) -> Result<(), CliError> {
-    let scene_world = scene.collision_world();
-    process(|req: CheckRequest| {
-        joint_vector(&req.q, scene.robot.dof(), "q")?;
-        let clearance = match req.clearance {
-            Some(c) if !c.is_finite() || c < 0.0 => {
-                return Err(format!("clearance = {c} must be a finite number >= 0"));
-            }
-            Some(c) => c,
-            None => scene.clearance,
-        };
-        let world = match &req.obstacles {
-            None if clearance == scene.clearance => None,
-            None => Some(CollisionWorld::new(
-                scene.robot.clone(),
-                scene_world.obstacles().to_vec(),
-                &scene.ignored_obstacles(),
-                clearance,
-            )),
-            Some(balls) => {
-                let mut list = Vec::with_capacity(balls.len());
-                for (i, b) in balls.iter().enumerate() {
-                    if b.center.iter().any(|v| !v.is_finite()) {
-                        return Err(format!("obstacles[{i}].center is not finite"));
-                    }
-                    if !b.radius.is_finite() || b.radius <= 0.0 {
-                        return Err(format!("obstacles[{i}].radius = {} must be > 0", b.radius));
-                    }
-                    list.push(Ball {
-                        center: b.center,
-                        radius: b.radius,
-                    });
+/// `scene_world` is the scene's own world, used when the request keeps its obstacles and
+/// clearance.
+pub(super) fn check(
+    scene: &Scene,
+    scene_world: &CollisionWorld,
+    req: CheckRequest,
+) -> Result<LineAnswer, String> {
+    joint_vector(&req.q, scene.robot.dof(), "q")?;
+    let clearance = match req.clearance {
+        Some(c) if !c.is_finite() || c < 0.0 => {
+            return Err(format!("clearance = {c} must be a finite number >= 0"));
+        }
+        Some(c) => c,
+        None => scene.clearance,
+    };
+    let world = match &req.obstacles {
+        None if clearance == scene.clearance => None,
+        None => Some(CollisionWorld::new(
+            scene.robot.clone(),
+            scene_world.obstacles().to_vec(),
+            &scene.ignored_obstacles(),
+            clearance,
+        )),
+        Some(balls) => {
+            let mut list = Vec::with_capacity(balls.len());
+            for (i, b) in balls.iter().enumerate() {
+                if b.center.iter().any(|v| !v.is_finite()) {
+                    return Err(format!("obstacles[{i}].center is not finite"));
                 }
-                Some(CollisionWorld::new(
-                    scene.robot.clone(),
-                    crate::collision::balls(&list),
-                    &[],
-                    clearance,
-                ))
+                if !b.radius.is_finite() || b.radius <= 0.0 {
+                    return Err(format!("obstacles[{i}].radius = {} must be > 0", b.radius));
+                }
+                list.push(Ball {
+                    center: b.center,
+                    radius: b.radius,
+                });
             }
-        };
-        let report = world.as_ref().unwrap_or(&scene_world).check(&req.q);
-        Ok(LineOutcome::Output(CheckAnswer {
-            min_distance: report.min_distance(),
-            collides: report.collides(),
-            closest: report.closest.map(|p| Pair {
-                cylinder: p.cylinder,
-                obstacle: p.obstacle,
-            }),
-            colliding: report.colliding.iter().copied().map(Into::into).collect(),
-            q: req.q,
-        }))
-    })
+            Some(CollisionWorld::new(
+                scene.robot.clone(),
+                crate::collision::balls(&list),
+                &[],
+                clearance,
+            ))
+        }
+    };
+    let report = world.as_ref().unwrap_or(scene_world).check(&req.q);
+    Ok(LineAnswer::output(&CheckAnswer {
+        min_distance: report.min_distance(),
+        collides: report.collides(),
+        closest: report.closest.map(|p| Pair {
+            cylinder: p.cylinder,
+            obstacle: p.obstacle,
+        }),
+        colliding: report.colliding.iter().copied().map(Into::into).collect(),
+        q: req.q,
+    }))
 }

@@ -1,5 +1,5 @@
-//! The JSON Lines loop shared by `fk`, `check` and `ik`: one output line per input line, in
-//! order; a malformed line stops with exit 2 naming its line number.
+//! The JSON Lines of `fk`, `check` and `ik`: one output line per input line, in order; a
+//! malformed line stops with exit 2 naming its line number.
 
 use std::io::{BufRead, BufWriter, Write};
 
@@ -7,23 +7,82 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::CliError;
-use crate::scene::one_line;
+use super::{check, kinematics};
+use crate::collision::CollisionWorld;
+use crate::scene::{Scene, one_line};
 
-/// What one input line produced.
-pub enum LineOutcome<T> {
-    Output(T),
-    /// An answer was written, but the job failed for this line (exit 1 at the end).
-    Failed(T, String),
+/// The commands that answer JSON Lines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LineCommand {
+    Fk,
+    Check,
+    Ik,
 }
 
-/// Reads stdin line by line, answering each with `handle`; blank lines are skipped.
-pub fn process<In, Out>(
-    mut handle: impl FnMut(In) -> Result<LineOutcome<Out>, String>,
-) -> Result<(), CliError>
-where
-    In: DeserializeOwned,
-    Out: Serialize,
-{
+/// What one input line produced.
+#[derive(Debug)]
+pub struct LineAnswer {
+    /// The answer, one line of JSON.
+    pub json: String,
+    /// Set when the job failed for this line (the answer is still written; exit 1 at the end).
+    pub failure: Option<String>,
+}
+
+impl LineAnswer {
+    pub(super) fn output(value: &impl Serialize) -> Self {
+        Self {
+            json: serde_json::to_string(value).expect("answers hold only serialisable values"),
+            failure: None,
+        }
+    }
+
+    pub(super) fn failed(value: &impl Serialize, reason: impl Into<String>) -> Self {
+        Self {
+            failure: Some(reason.into()),
+            ..Self::output(value)
+        }
+    }
+}
+
+/// Answers the lines of one command on one scene; what the scene's lines share (its
+/// collision world) is built once.
+pub struct LineAnswerer<'a> {
+    command: LineCommand,
+    scene: &'a Scene,
+    world: Option<CollisionWorld>,
+}
+
+impl<'a> LineAnswerer<'a> {
+    pub fn new(command: LineCommand, scene: &'a Scene) -> Self {
+        let world = (command == LineCommand::Check).then(|| scene.collision_world());
+        Self {
+            command,
+            scene,
+            world,
+        }
+    }
+
+    /// Answers one non-blank line; a bad request is an error of one line.
+    pub fn answer(&self, line: &str) -> Result<LineAnswer, String> {
+        let answer = match self.command {
+            LineCommand::Fk => kinematics::fk(&self.scene.robot, parse(line)?),
+            LineCommand::Ik => kinematics::ik(self.scene, parse(line)?),
+            LineCommand::Check => {
+                let world = self.world.as_ref().expect("built for check");
+                check::check(self.scene, world, parse(line)?)
+            }
+        };
+        // Messages may quote the request (serde's do, `\n` escapes included).
+        answer.map_err(|e| one_line(&e).into_owned())
+    }
+}
+
+fn parse<T: DeserializeOwned>(line: &str) -> Result<T, String> {
+    serde_json::from_str(line).map_err(|e| one_line(&e.to_string()).into_owned())
+}
+
+/// Reads stdin line by line and writes each answer; blank lines are skipped.
+pub fn process(answerer: &LineAnswerer) -> Result<(), CliError> {
     let stdin = std::io::stdin();
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
@@ -36,22 +95,14 @@ where
         if line.trim().is_empty() {
             continue;
         }
-        // serde's messages quote the line's text (`\n` escapes included): keep them one line.
-        let request: In = serde_json::from_str(&line).map_err(|e| {
-            CliError::input(format!("stdin:{number}: {}", one_line(&e.to_string())))
-        })?;
-        let outcome = handle(request)
-            .map_err(|e| CliError::input(format!("stdin:{number}: {}", one_line(&e))))?;
-        let value = match outcome {
-            LineOutcome::Output(v) => v,
-            LineOutcome::Failed(v, reason) => {
-                eprintln!("armviz: stdin:{number}: {reason}");
-                failures += 1;
-                v
-            }
-        };
-        serde_json::to_writer(&mut out, &value)
-            .map_err(|e| CliError::job(format!("stdout: {e}")))?;
+        let answer = answerer
+            .answer(&line)
+            .map_err(|e| CliError::input(format!("stdin:{number}: {e}")))?;
+        if let Some(reason) = answer.failure {
+            eprintln!("armviz: stdin:{number}: {reason}");
+            failures += 1;
+        }
+        out.write_all(answer.json.as_bytes()).map_err(write_error)?;
         out.write_all(b"\n").map_err(write_error)?;
     }
     out.flush().map_err(write_error)?;

@@ -3,14 +3,13 @@
 use nalgebra::{Matrix3, Rotation3, Translation3};
 use serde::{Deserialize, Serialize};
 
-use super::CliError;
-use super::jsonl::{LineOutcome, joint_vector, process};
-use crate::robot::{Pose, solve_ik};
+use super::jsonl::{LineAnswer, joint_vector};
+use crate::robot::{Pose, Robot, solve_ik};
 use crate::scene::Scene;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct FkRequest {
+pub(super) struct FkRequest {
     q: Vec<f64>,
 }
 
@@ -33,25 +32,22 @@ pub fn row_major(pose: &Pose) -> [f64; 16] {
     out
 }
 
-pub fn fk(scene: &Scene) -> Result<(), CliError> {
-    let robot = &scene.robot;
-    process(|req: FkRequest| {
-        joint_vector(&req.q, robot.dof(), "q")?;
-        let frames = robot.fk(&req.q);
-        let jac = robot.jacobian_from_frames(&frames);
-        Ok(LineOutcome::Output(FkAnswer {
-            frames: frames.iter().map(row_major).collect(),
-            jacobian: (0..6)
-                .map(|r| jac.row(r).iter().copied().collect())
-                .collect(),
-            q: req.q,
-        }))
-    })
+pub(super) fn fk(robot: &Robot, req: FkRequest) -> Result<LineAnswer, String> {
+    joint_vector(&req.q, robot.dof(), "q")?;
+    let frames = robot.fk(&req.q);
+    let jac = robot.jacobian_from_frames(&frames);
+    Ok(LineAnswer::output(&FkAnswer {
+        frames: frames.iter().map(row_major).collect(),
+        jacobian: (0..6)
+            .map(|r| jac.row(r).iter().copied().collect())
+            .collect(),
+        q: req.q,
+    }))
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct IkRequest {
+pub(super) struct IkRequest {
     position: [f64; 3],
     rotation: [[f64; 3]; 3],
     near: Option<Vec<f64>>,
@@ -74,33 +70,32 @@ pub fn rotation_from_rows(rows: &[[f64; 3]; 3]) -> Result<Rotation3<f64>, String
     Ok(Rotation3::from_matrix_unchecked(m))
 }
 
-pub fn ik(scene: &Scene) -> Result<(), CliError> {
+pub(super) fn ik(scene: &Scene, req: IkRequest) -> Result<LineAnswer, String> {
     let robot = &scene.robot;
-    process(|req: IkRequest| {
-        if req.position.iter().any(|v| !v.is_finite()) {
-            return Err("position has a non-finite entry".into());
+    if req.position.iter().any(|v| !v.is_finite()) {
+        return Err("position has a non-finite entry".into());
+    }
+    let rotation = rotation_from_rows(&req.rotation)?;
+    let near = match req.near {
+        Some(near) => {
+            joint_vector(&near, robot.dof(), "near")?;
+            near
         }
-        let rotation = rotation_from_rows(&req.rotation)?;
-        let near = match req.near {
-            Some(near) => {
-                joint_vector(&near, robot.dof(), "near")?;
-                near
-            }
-            None => scene.start.clone(),
-        };
-        let target = Pose::from_parts(
-            Translation3::new(req.position[0], req.position[1], req.position[2]),
-            rotation,
-        );
-        let solutions = solve_ik(robot, &target, &near);
-        let answer = IkAnswer { solutions };
-        Ok(if answer.solutions.is_empty() {
-            LineOutcome::Failed(
-                answer,
-                "pose unreachable: no IK solution within the joint limits".into(),
-            )
-        } else {
-            LineOutcome::Output(answer)
-        })
+        None => scene.start.clone(),
+    };
+    let target = Pose::from_parts(
+        Translation3::new(req.position[0], req.position[1], req.position[2]),
+        rotation,
+    );
+    let answer = IkAnswer {
+        solutions: solve_ik(robot, &target, &near),
+    };
+    Ok(if answer.solutions.is_empty() {
+        LineAnswer::failed(
+            &answer,
+            "pose unreachable: no IK solution within the joint limits",
+        )
+    } else {
+        LineAnswer::output(&answer)
     })
 }

@@ -14,7 +14,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::scene::{Scene, builtin_scene};
+use crate::scene::{Scene, builtin_scene, one_line};
+pub use jsonl::{LineAnswer, LineAnswerer, LineCommand};
+pub use traj::traj_answer;
 
 /// A failure with its exit status.
 #[derive(Debug)]
@@ -88,26 +90,7 @@ enum Command {
         json: bool,
     },
     /// Render the scene headless to a PNG (the window's picture).
-    Snapshot {
-        scene: PathBuf,
-        #[arg(long)]
-        out: PathBuf,
-        /// WIDTHxHEIGHT in pixels (default 960x720).
-        #[arg(long)]
-        size: Option<String>,
-        /// Plan first and draw the tree, the path and the trajectory trail.
-        #[arg(long)]
-        plan: bool,
-        /// Pose the arm at this trajectory time, seconds (implies --plan).
-        #[arg(long)]
-        time: Option<f64>,
-        /// Draw the tree as it stood after this iteration, its sample marked (implies --plan).
-        #[arg(long)]
-        tree_step: Option<usize>,
-        /// AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M of the orbit camera.
-        #[arg(long, allow_hyphen_values = true)]
-        camera: Option<String>,
-    },
+    Snapshot(snapshot::SnapshotArgs),
     /// Sample a trajectory request (joint waypoints or tool poses) as JSON.
     Traj {
         request: PathBuf,
@@ -116,20 +99,7 @@ enum Command {
         scene: Option<PathBuf>,
     },
     /// Plan a scene: path, shortened waypoints, trajectory and statistics as JSON.
-    Plan {
-        scene: PathBuf,
-        /// rrt (the seed's), rrt-connect or rrt-star; default: the scene's.
-        #[arg(long)]
-        planner: Option<String>,
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Write the plan here instead of stdout.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Fill in plan_ms and smooth_ms (otherwise 0, so output is reproducible byte for byte).
-        #[arg(long)]
-        timings: bool,
-    },
+    Plan(plan::PlanArgs),
 }
 
 /// Loads `--scene`, or the built-in seed scene.
@@ -141,46 +111,21 @@ fn scene_or_seed(path: Option<&PathBuf>) -> Result<Scene, CliError> {
 }
 
 fn dispatch(cli: Cli) -> Result<(), CliError> {
+    let lines = |command, scene: Option<PathBuf>| {
+        jsonl::process(&LineAnswerer::new(command, &scene_or_seed(scene.as_ref())?))
+    };
     match cli.command {
-        Some(Command::Fk { scene }) => kinematics::fk(&scene_or_seed(scene.as_ref())?),
-        Some(Command::Ik { scene }) => kinematics::ik(&scene_or_seed(scene.as_ref())?),
-        Some(Command::Check { scene }) => check::check(&scene_or_seed(scene.as_ref())?),
-        Some(Command::Plan {
-            scene,
-            planner,
-            seed,
-            out,
-            timings,
-        }) => plan::plan(&plan::PlanArgs {
-            scene,
-            planner,
-            seed,
-            out,
-            timings,
-        }),
+        Some(Command::Fk { scene }) => lines(LineCommand::Fk, scene),
+        Some(Command::Ik { scene }) => lines(LineCommand::Ik, scene),
+        Some(Command::Check { scene }) => lines(LineCommand::Check, scene),
+        Some(Command::Plan(args)) => plan::plan(&args),
         Some(Command::Bench {
             scenes,
             planners,
             queries,
             json,
         }) => bench::bench(&scenes, planners.as_deref(), queries, json),
-        Some(Command::Snapshot {
-            scene,
-            out,
-            size,
-            plan,
-            time,
-            tree_step,
-            camera,
-        }) => snapshot::snapshot(&snapshot::SnapshotArgs {
-            scene,
-            out,
-            size,
-            plan,
-            time,
-            tree_step,
-            camera,
-        }),
+        Some(Command::Snapshot(args)) => snapshot::snapshot(&args),
         Some(Command::Traj { request, scene }) => traj::traj(&request, scene.as_ref()),
         Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),
         None => gui(cli.scene),
@@ -207,7 +152,8 @@ pub fn run() -> ExitCode {
     match dispatch(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("armviz: {}", err.message);
+            // A message may quote input (a path, a key) holding a line break.
+            eprintln!("armviz: {}", one_line(&err.message));
             ExitCode::from(err.code)
         }
     }

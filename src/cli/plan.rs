@@ -54,12 +54,20 @@ struct PlanJson<'a> {
     stats: Stats<'a>,
 }
 
-/// Options of `armviz plan` besides the scene.
+/// The arguments of `armviz plan`.
+#[derive(clap::Args, Debug)]
 pub struct PlanArgs {
     pub scene: PathBuf,
+    /// rrt (the seed's), rrt-connect or rrt-star; default: the scene's.
+    #[arg(long)]
     pub planner: Option<String>,
+    #[arg(long)]
     pub seed: Option<u64>,
+    /// Write the plan here instead of stdout.
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Fill in plan_ms and smooth_ms (otherwise 0, so output is reproducible byte for byte).
+    #[arg(long)]
     pub timings: bool,
 }
 

@@ -11,14 +11,26 @@ use crate::render::scene_view::{
 use crate::render::{Headless, OrbitCamera};
 use crate::scene::{PlanError, Scene};
 
-/// Options of `armviz snapshot`.
+/// The arguments of `armviz snapshot`.
+#[derive(clap::Args, Debug)]
 pub struct SnapshotArgs {
     pub scene: PathBuf,
+    #[arg(long)]
     pub out: PathBuf,
+    /// WIDTHxHEIGHT in pixels (default 960x720).
+    #[arg(long)]
     pub size: Option<String>,
+    /// Plan first and draw the tree, the path and the trajectory trail.
+    #[arg(long)]
     pub plan: bool,
+    /// Pose the arm at this trajectory time, seconds (implies --plan).
+    #[arg(long)]
     pub time: Option<f64>,
+    /// Draw the tree as it stood after this iteration, its sample marked (implies --plan).
+    #[arg(long)]
     pub tree_step: Option<usize>,
+    /// AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M of the orbit camera.
+    #[arg(long, allow_hyphen_values = true)]
     pub camera: Option<String>,
 }
 

@@ -9,9 +9,10 @@ use super::CliError;
 use super::kinematics::rotation_from_rows;
 use super::scene_or_seed;
 use crate::robot::solve_ik;
+use crate::scene::{Scene, one_line};
 use crate::traj::{
-    CartesianPath, EndConditions, JointLimits, Method, MinSnapOptions, MoveLOptions, Sample,
-    TimeLaw, allocate_durations, min_snap, move_l, time_scale,
+    CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, Method, MinSnapOptions, MoveLOptions,
+    Sample, TimeLaw, TrajError, allocate_durations, min_snap, move_l, move_l_duration, time_scale,
 };
 
 /// The request of CONTRACT.md, plus limit and pose keys (README documents them).
@@ -79,20 +80,33 @@ fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, String> {
 }
 
 pub fn traj(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError> {
+    let name = request_path.display().to_string();
+    let text = std::fs::read_to_string(request_path)
+        .map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
+    let scene = scene_or_seed(scene)?;
+    let answer = traj_answer(&text, &scene, MAX_SAMPLES).map_err(|e| CliError {
+        message: format!("{name}: {}", e.message),
+        ..e
+    })?;
+    println!("{answer}");
+    Ok(())
+}
+
+/// Answers a trajectory request (the text of a request file) on `scene`'s robot: the JSON
+/// that `armviz traj` prints, or an error of one line. Requests that would sample more than
+/// `max_samples` points are refused before any sampling or IK.
+pub fn traj_answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliError> {
     // Messages may quote the request's text (an unknown key, a method name): one line.
-    run(request_path, scene).map_err(|e| CliError {
-        message: crate::scene::one_line(&e.message).into_owned(),
+    answer(text, scene, max_samples).map_err(|e| CliError {
+        message: one_line(&e.message).into_owned(),
         ..e
     })
 }
 
-fn run(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError> {
-    let name = request_path.display().to_string();
-    let text = std::fs::read_to_string(request_path)
-        .map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
+fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliError> {
     let request: TrajRequest =
-        serde_json::from_str(&text).map_err(|e| CliError::input(format!("{name}: {e}")))?;
-    let bad = |e: String| CliError::input(format!("{name}: {e}"));
+        serde_json::from_str(text).map_err(|e| CliError::input(e.to_string()))?;
+    let bad = CliError::input;
     let v_max = positive("v_max", request.v_max).map_err(bad)?;
     let a_max = positive("a_max", request.a_max).map_err(bad)?;
     if !(request.dt.is_finite() && request.dt > 0.0) {
@@ -101,15 +115,38 @@ fn run(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError> {
             request.dt
         )));
     }
-    let text = match (&request.waypoints, &request.poses) {
-        (Some(_), Some(_)) | (None, None) => {
-            return Err(bad("give exactly one of `waypoints` or `poses`".into()));
-        }
-        (Some(waypoints), None) => joint_space(&request, waypoints, v_max, a_max, &name)?,
-        (None, Some(poses)) => cartesian(&request, poses, scene, &name)?,
+    let budget = SampleBudget {
+        dt: request.dt,
+        max_samples,
     };
-    println!("{text}");
-    Ok(())
+    match (&request.waypoints, &request.poses) {
+        (Some(_), Some(_)) | (None, None) => {
+            Err(bad("give exactly one of `waypoints` or `poses`".into()))
+        }
+        (Some(waypoints), None) => joint_space(&request, waypoints, v_max, a_max, budget),
+        (None, Some(poses)) => cartesian(&request, poses, scene, budget),
+    }
+}
+
+/// The sampling period and the most samples an answer may hold.
+#[derive(Clone, Copy)]
+struct SampleBudget {
+    dt: f64,
+    max_samples: usize,
+}
+
+impl SampleBudget {
+    /// Refuses a motion of `duration` seconds that would need more samples than allowed.
+    fn admit(&self, duration: f64) -> Result<(), CliError> {
+        if duration / self.dt + 2.0 > self.max_samples as f64 {
+            return Err(classify(TrajError::TooManySamples {
+                dt: self.dt,
+                duration,
+                max: self.max_samples,
+            }));
+        }
+        Ok(())
+    }
 }
 
 fn joint_space(
@@ -117,9 +154,9 @@ fn joint_space(
     waypoints: &[Vec<f64>],
     v_max: Option<f64>,
     a_max: Option<f64>,
-    name: &str,
+    budget: SampleBudget,
 ) -> Result<String, CliError> {
-    let bad = |e: String| CliError::input(format!("{name}: {e}"));
+    let bad = CliError::input;
     let method: Method = request
         .method
         .as_deref()
@@ -168,19 +205,20 @@ fn joint_space(
         }
         method.build(waypoints, &durations, &ends)
     };
-    let trajectory = built.map_err(|e| classify(e, name))?;
+    let trajectory = built.map_err(classify)?;
     let trajectory = match (method, v_max, a_max) {
         (Method::MinSnap, _, _) | (_, None, _) | (_, _, None) => trajectory,
         (_, Some(v), Some(a)) => {
             time_scale(&trajectory, &vec![v; dof], &vec![a; dof])
-                .map_err(|e| classify(e, name))?
+                .map_err(classify)?
                 .0
         }
     };
+    budget.admit(trajectory.duration())?;
     let (first, last) = (&waypoints[0], &waypoints[waypoints.len() - 1]);
     let samples = trajectory
-        .sample_pinned(request.dt, first, last)
-        .map_err(|e| classify(e, name))?;
+        .sample_pinned(budget.dt, first, last)
+        .map_err(classify)?;
     serde_json::to_string(&TrajAnswer {
         durations: trajectory.durations().to_vec(),
         samples,
@@ -189,9 +227,9 @@ fn joint_space(
 }
 
 /// Infeasible limits and unreachable poses are jobs that cannot be done (1); the rest is input.
-fn classify(error: crate::traj::TrajError, name: &str) -> CliError {
-    use crate::traj::TrajError::*;
-    let message = format!("{name}: {error}");
+fn classify(error: TrajError) -> CliError {
+    use TrajError::*;
+    let message = error.to_string();
     match error {
         Infeasible { .. }
         | Unreachable { .. }
@@ -205,11 +243,10 @@ fn classify(error: crate::traj::TrajError, name: &str) -> CliError {
 fn cartesian(
     request: &TrajRequest,
     poses: &[PoseRequest],
-    scene: Option<&PathBuf>,
-    name: &str,
+    scene: &Scene,
+    budget: SampleBudget,
 ) -> Result<String, CliError> {
-    let bad = |e: String| CliError::input(format!("{name}: {e}"));
-    let scene = scene_or_seed(scene)?;
+    let bad = CliError::input;
     let robot = &scene.robot;
     let mut isometries = Vec::with_capacity(poses.len());
     for (i, p) in poses.iter().enumerate() {
@@ -234,9 +271,7 @@ fn cartesian(
     // More than 0.5 rad on any joint between two samples is a branch switch or a singularity.
     let accept = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.5);
     let first = ik(&isometries[0], &scene.start).ok_or_else(|| {
-        CliError::job(format!(
-            "{name}: poses[0] is unreachable: no IK solution within the joint limits"
-        ))
+        CliError::job("poses[0] is unreachable: no IK solution within the joint limits")
     })?;
     let samples = if isometries.len() == 2 && request.durations.is_none() {
         let options = MoveLOptions {
@@ -247,18 +282,21 @@ fn cartesian(
                 .map_err(bad)?
                 .unwrap_or(1.0),
             time_law: TimeLaw::MinJerk,
-            dt: request.dt,
+            dt: budget.dt,
         };
+        budget
+            .admit(move_l_duration(&isometries[0], &isometries[1], &options).map_err(classify)?)?;
         move_l(&isometries[0], &isometries[1], &first, &options, ik, accept)
     } else {
         let durations = request
             .durations
             .clone()
             .ok_or_else(|| bad("a path through more than 2 poses needs `durations`".into()))?;
-        CartesianPath::new(&isometries, &durations)
-            .and_then(|path| path.track(request.dt, &first, ik, accept))
+        let path = CartesianPath::new(&isometries, &durations).map_err(classify)?;
+        budget.admit(path.duration())?;
+        path.track(budget.dt, &first, ik, accept)
     }
-    .map_err(|e| classify(e, name))?;
+    .map_err(classify)?;
     serde_json::to_string(&CartesianAnswer {
         samples: samples
             .into_iter()

@@ -184,17 +184,8 @@ where
     I: FnMut(&Isometry3<f64>, &[f64]) -> Option<Vec<f64>>,
     J: FnMut(&[f64], &[f64]) -> bool,
 {
-    check_positive(
-        "MoveL speed limits (linear, angular)",
-        &[options.linear_speed, options.angular_speed],
-    )?;
-    for (name, pose) in [("MoveL start pose", from), ("MoveL goal pose", to)] {
-        check_pose(name, pose)?;
-    }
+    let law = move_l_profile(from, to, options)?;
     let (p0, p1) = (from.translation.vector, to.translation.vector);
-    let length = (p1 - p0).norm();
-    let angle = from.rotation.angle_to(&to.rotation);
-    let law = TimeLawProfile::new(length, angle, options)?;
     let times = sample_times(law.duration(), options.dt)?;
     let poses = times.into_iter().map(|t| {
         let s = law.s(t);
@@ -207,6 +198,32 @@ where
         )
     });
     track(poses, q_start, ik, accept_step)
+}
+
+/// How long [`move_l`] takes from `from` to `to`, s.
+pub fn move_l_duration(
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    options: &MoveLOptions,
+) -> Result<f64, TrajError> {
+    Ok(move_l_profile(from, to, options)?.duration())
+}
+
+fn move_l_profile(
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    options: &MoveLOptions,
+) -> Result<TimeLawProfile, TrajError> {
+    check_positive(
+        "MoveL speed limits (linear, angular)",
+        &[options.linear_speed, options.angular_speed],
+    )?;
+    for (name, pose) in [("MoveL start pose", from), ("MoveL goal pose", to)] {
+        check_pose(name, pose)?;
+    }
+    let length = (to.translation.vector - from.translation.vector).norm();
+    let angle = from.rotation.angle_to(&to.rotation);
+    TimeLawProfile::new(length, angle, options)
 }
 
 /// Rejects a pose with a non-finite translation or rotation.

@@ -21,7 +21,9 @@ mod timing;
 use serde::{Deserialize, Serialize};
 
 pub use bspline::{BSpline, BSplineDegree};
-pub use cartesian::{CartesianPath, CartesianSample, MoveLOptions, Squad, TimeLaw, move_l, slerp};
+pub use cartesian::{
+    CartesianPath, CartesianSample, MoveLOptions, Squad, TimeLaw, move_l, move_l_duration, slerp,
+};
 pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
 pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, sample_times};
