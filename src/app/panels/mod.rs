@@ -10,28 +10,33 @@ pub mod replay;
 pub mod robot;
 pub mod trajectory;
 
+use std::ops::RangeInclusive;
+
 use egui::{Color32, DragValue, Response, Ui};
 
 pub const ERROR_COLOR: Color32 = Color32::from_rgb(235, 90, 80);
 pub const OK_COLOR: Color32 = Color32::from_rgb(110, 200, 130);
 pub const WARN_COLOR: Color32 = Color32::from_rgb(240, 180, 80);
 
-/// A labelled grid row holding a drag value; returns the new value when the user changed it.
+/// A labelled grid row holding a drag value; returns the new value, within `range`, when the
+/// user changed it.
 pub fn drag_row(
     ui: &mut Ui,
     label: &str,
     value: f64,
-    widget: impl FnOnce(&mut f64) -> DragValue<'_>,
+    range: RangeInclusive<f64>,
+    style: impl FnOnce(DragValue<'_>) -> DragValue<'_>,
 ) -> Option<f64> {
     let name = ui.label(label);
     let mut v = value;
-    // Values from a file outside the widget's range are shown as they are, not clamped.
-    let changed = ui
-        .add(widget(&mut v).clamp_existing_to_range(false))
-        .labelled_by(name.id)
-        .changed();
+    // Values from a file outside the range are shown as they are, not clamped. So egui
+    // leaves a value set through AccessKit unclamped too: a new value is clamped here.
+    let widget = DragValue::new(&mut v)
+        .range(range.clone())
+        .clamp_existing_to_range(false);
+    let changed = ui.add(style(widget)).labelled_by(name.id).changed();
     ui.end_row();
-    (changed && v != value).then_some(v)
+    (changed && v != value && !v.is_nan()).then(|| v.clamp(*range.start(), *range.end()))
 }
 
 /// A button named for assistive technology (and kittest) when its text is only a symbol.

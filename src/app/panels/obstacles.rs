@@ -1,6 +1,6 @@
 //! Obstacles: the list, the selected one's centre and radius, and the goal.
 
-use egui::{DragValue, Grid, RichText, Ui};
+use egui::{Grid, RichText, Ui};
 
 use super::{drag_row, fmt_num, named_button};
 use crate::app::state::Model;
@@ -76,22 +76,19 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
             .num_columns(2)
             .show(ui, |ui| {
                 for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-                    let edited =
-                        drag_row(ui, &format!("centre {name} (m)"), ball.center[axis], |v| {
-                            DragValue::new(v)
-                                .speed(0.005)
-                                .range(-10.0..=10.0)
-                                .max_decimals(4)
-                        });
+                    let edited = drag_row(
+                        ui,
+                        &format!("centre {name} (m)"),
+                        ball.center[axis],
+                        -10.0..=10.0,
+                        |d| d.speed(0.005).max_decimals(4),
+                    );
                     if let Some(v) = edited {
                         model.edit(|s| s.obstacles[k].center[axis] = v);
                     }
                 }
-                let edited = drag_row(ui, "radius (m)", ball.radius, |v| {
-                    DragValue::new(v)
-                        .speed(0.002)
-                        .range(0.005..=2.0)
-                        .max_decimals(4)
+                let edited = drag_row(ui, "radius (m)", ball.radius, 0.005..=2.0, |d| {
+                    d.speed(0.002).max_decimals(4)
                 });
                 if let Some(v) = edited {
                     model.edit(|s| s.obstacles[k].radius = v);

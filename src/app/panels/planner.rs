@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use egui::{ComboBox, DragValue, Grid, Ui};
+use egui::{ComboBox, Grid, Ui};
 
 use super::{ERROR_COLOR, OK_COLOR, WARN_COLOR, drag_row};
 use crate::app::state::Model;
@@ -47,49 +47,36 @@ pub fn show(
         if algorithm != p.algorithm {
             model.edit(|s| s.planner.algorithm = algorithm);
         }
-        if let Some(v) = drag_row(ui, "Step (°)", p.step.to_degrees(), |v| {
-            DragValue::new(v)
-                .speed(0.01)
-                .range(0.01..=20.0)
-                .max_decimals(3)
+        if let Some(v) = drag_row(ui, "Step (°)", p.step.to_degrees(), 0.01..=20.0, |d| {
+            d.speed(0.01).max_decimals(3)
         }) {
             model.edit(|s| s.planner.step = v.to_radians());
         }
-        if let Some(v) = drag_row(ui, "Kp", p.kp, |v| {
-            DragValue::new(v).speed(0.01).range(0.0..=20.0)
-        }) {
+        if let Some(v) = drag_row(ui, "Kp", p.kp, 0.0..=20.0, |d| d.speed(0.01)) {
             model.edit(|s| s.planner.kp = v);
         }
-        if let Some(v) = drag_row(ui, "Max iterations", p.max_iterations as f64, |v| {
-            DragValue::new(v)
-                .speed(50.0)
-                .range(1.0..=MAX_ITERATIONS as f64)
-                .max_decimals(0)
-        }) {
+        if let Some(v) = drag_row(
+            ui,
+            "Max iterations",
+            p.max_iterations as f64,
+            1.0..=MAX_ITERATIONS as f64,
+            |d| d.speed(50.0).max_decimals(0),
+        ) {
             model.edit(|s| s.planner.max_iterations = v as u64);
         }
         let clearance = model.scene.clearance;
-        if let Some(v) = drag_row(ui, "Clearance (mm)", clearance * 1e3, |v| {
-            DragValue::new(v)
-                .speed(0.1)
-                .range(0.0..=200.0)
-                .max_decimals(2)
+        if let Some(v) = drag_row(ui, "Clearance (mm)", clearance * 1e3, 0.0..=200.0, |d| {
+            d.speed(0.1).max_decimals(2)
         }) {
             model.edit(|s| s.clearance = v * 1e-3);
         }
-        if let Some(v) = drag_row(ui, "Seed", p.seed as f64, |v| {
-            DragValue::new(v)
-                .speed(1.0)
-                .range(0.0..=1e15)
-                .max_decimals(0)
+        if let Some(v) = drag_row(ui, "Seed", p.seed as f64, 0.0..=1e15, |d| {
+            d.speed(1.0).max_decimals(0)
         }) {
             model.edit(|s| s.planner.seed = v as u64);
         }
-        if let Some(v) = drag_row(ui, "Range (°)", p.range.to_degrees(), |v| {
-            DragValue::new(v)
-                .speed(0.5)
-                .range(0.5..=180.0)
-                .max_decimals(1)
+        if let Some(v) = drag_row(ui, "Range (°)", p.range.to_degrees(), 0.5..=180.0, |d| {
+            d.speed(0.5).max_decimals(1)
         }) {
             model.edit(|s| s.planner.range = v.to_radians());
         }

@@ -1,6 +1,6 @@
 //! Trajectory settings: the smoothing method, the joint limits and the control period.
 
-use egui::{ComboBox, DragValue, Grid, Ui};
+use egui::{ComboBox, Grid, Ui};
 
 use super::drag_row;
 use crate::app::state::Model;
@@ -25,21 +25,16 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
         if method != t.method {
             model.edit(|s| s.trajectory.method = method);
         }
-        if let Some(v) = drag_row(ui, "v max (rad/s)", t.v_max, |v| {
-            DragValue::new(v).speed(0.01).range(0.01..=20.0)
-        }) {
+        if let Some(v) = drag_row(ui, "v max (rad/s)", t.v_max, 0.01..=20.0, |d| d.speed(0.01)) {
             model.edit(|s| s.trajectory.v_max = v);
         }
-        if let Some(v) = drag_row(ui, "a max (rad/s²)", t.a_max, |v| {
-            DragValue::new(v).speed(0.01).range(0.01..=100.0)
+        if let Some(v) = drag_row(ui, "a max (rad/s²)", t.a_max, 0.01..=100.0, |d| {
+            d.speed(0.01)
         }) {
             model.edit(|s| s.trajectory.a_max = v);
         }
-        if let Some(v) = drag_row(ui, "dt (ms)", t.dt * 1e3, |v| {
-            DragValue::new(v)
-                .speed(0.1)
-                .range(MIN_DT * 1e3..=1000.0)
-                .max_decimals(3)
+        if let Some(v) = drag_row(ui, "dt (ms)", t.dt * 1e3, MIN_DT * 1e3..=1000.0, |d| {
+            d.speed(0.1).max_decimals(3)
         }) {
             model.edit(|s| s.trajectory.dt = v * 1e-3);
         }

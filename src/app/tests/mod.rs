@@ -12,6 +12,8 @@ use super::replay::Mode;
 use super::{ArmvizApp, Startup};
 use crate::scene::{Goal, Scene, builtin_scene};
 
+mod random_edits;
+
 fn seed() -> Scene {
     builtin_scene("seed").expect("the seed scene is built in")
 }
