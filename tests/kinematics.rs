@@ -1,10 +1,13 @@
 //! Forward kinematics, Jacobian and inverse kinematics of the built-in Puma560 and of edited
 //! chains.
 
+mod common;
+
 use armviz::robot::ik::{NumericIkOptions, pose_error, puma_closed_form_applies, solve_numeric};
 use armviz::robot::{Convention, Pose, Robot, solve_ik};
 use armviz::scene::builtin_robot;
-use nalgebra::{Matrix4, Rotation3, UnitQuaternion, Vector3};
+use common::reference_fk;
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -36,36 +39,6 @@ fn frame_origins_at_zero_match_the_seed_table() {
             i + 1
         );
     }
-}
-
-fn rot_x(a: f64) -> Matrix4<f64> {
-    Rotation3::from_axis_angle(&Vector3::x_axis(), a).to_homogeneous()
-}
-fn rot_z(a: f64) -> Matrix4<f64> {
-    Rotation3::from_axis_angle(&Vector3::z_axis(), a).to_homogeneous()
-}
-fn trans(x: f64, y: f64, z: f64) -> Matrix4<f64> {
-    Matrix4::new_translation(&Vector3::new(x, y, z))
-}
-
-/// The textbook products of elementary transforms, written independently of the library.
-fn reference_fk(robot: &Robot, q: &[f64]) -> Vec<Matrix4<f64>> {
-    let mut t = robot.base.to_homogeneous();
-    let mut out = Vec::new();
-    for (l, qi) in robot.links.iter().zip(q) {
-        let theta = qi + l.offset;
-        let step = match robot.convention {
-            Convention::Modified => {
-                rot_x(l.alpha) * trans(l.a, 0.0, 0.0) * rot_z(theta) * trans(0.0, 0.0, l.d)
-            }
-            Convention::Standard => {
-                rot_z(theta) * trans(0.0, 0.0, l.d) * trans(l.a, 0.0, 0.0) * rot_x(l.alpha)
-            }
-        };
-        t *= step;
-        out.push(t);
-    }
-    out
 }
 
 #[test]

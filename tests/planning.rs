@@ -379,27 +379,27 @@ fn the_kd_tree_agrees_with_a_linear_scan() {
             let probe: Vec<f64> = (0..6).map(|_| rng.random_range(-3.0..3.0)).collect();
             assert_eq!(index.nearest(&probe), index.nearest_linear(&probe));
             let r = 2.5;
-            let within: Vec<u32> = index
-                .within(&probe, r)
-                .into_iter()
-                .map(|(id, _)| id)
-                .collect();
             let brute: Vec<u32> = (0..=i)
                 .filter(|&id| distance(&points[id as usize], &probe) <= r)
                 .collect();
-            assert_eq!(within, brute);
             let mut by_distance: Vec<(f64, u32)> = brute
                 .iter()
                 .map(|&id| (distance(&points[id as usize], &probe).powi(2), id))
                 .collect();
             by_distance.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let everything_within: Vec<u32> = index
+                .nearest_k(&probe, index.len(), r)
+                .into_iter()
+                .map(|(id, _)| id)
+                .collect();
+            let expected: Vec<u32> = by_distance.iter().map(|(_, id)| *id).collect();
+            assert_eq!(everything_within, expected);
             let k_nearest: Vec<u32> = index
                 .nearest_k(&probe, 7, r)
                 .into_iter()
                 .map(|(id, _)| id)
                 .collect();
-            let expected: Vec<u32> = by_distance.iter().take(7).map(|(_, id)| *id).collect();
-            assert_eq!(k_nearest, expected);
+            assert_eq!(k_nearest, expected[..expected.len().min(7)]);
         }
     }
 }

@@ -1,13 +1,13 @@
 //! `armviz bench`: every planner on every scene over many seeds, spread over the cores.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::CliError;
-use crate::plan::{Algorithm, Prover, SHORTCUT_ROUNDS, Sampler, path_length, search, shorten};
+use crate::collision::CollisionWorld;
+use crate::plan::{self, Algorithm, PlannerConfig};
 use crate::scene::{BUILTIN_SCENES, Scene, builtin_scene};
 
 /// One row of the table: a scene and a planner over `queries` seeds.
@@ -46,31 +46,32 @@ fn percentile(values: &mut [f64], p: f64) -> f64 {
     values[rank]
 }
 
-fn run_query(scene: &Scene, goal: &[f64], algorithm: Algorithm, seed: u64) -> Query {
-    let mut config = scene.planner.clone();
-    config.algorithm = algorithm;
-    config.seed = seed;
-    let world = scene.collision_world();
-    let began = Instant::now();
-    let result = search(&world, &scene.start, goal, &config);
-    let ms = began.elapsed().as_secs_f64() * 1e3;
-    let (path_len, short_len) = match &result.path {
-        Ok(path) => {
-            let mut prover = Prover::new(&world);
-            let mut sampler = Sampler::new(seed ^ 0x5eed, scene.robot.limits());
-            let short = shorten(&mut prover, path, &mut sampler, SHORTCUT_ROUNDS);
-            (path_length(path), path_length(&short))
-        }
-        Err(_) => (f64::NAN, f64::NAN),
+fn run_query(
+    scene: &Scene,
+    world: &CollisionWorld,
+    goal: &[f64],
+    algorithm: Algorithm,
+    seed: u64,
+) -> Query {
+    let config = PlannerConfig {
+        algorithm,
+        seed,
+        ..scene.planner.clone()
+    };
+    let searched = scene.search_to(world, goal, &config);
+    let stats = &searched.result.stats;
+    let (path_length, shortened_length) = match (&searched.result.path, &searched.shortened) {
+        (Ok(path), Some(short)) => (plan::path_length(path), plan::path_length(short)),
+        _ => (f64::NAN, f64::NAN),
     };
     Query {
-        solved: result.path.is_ok(),
-        ms,
-        nodes: result.stats.nodes,
-        checks: result.stats.collision_checks,
-        edges: result.stats.edges,
-        path_length: path_len,
-        shortened_length: short_len,
+        solved: searched.result.path.is_ok(),
+        ms: searched.search_ms,
+        nodes: stats.nodes,
+        checks: stats.collision_checks,
+        edges: stats.edges,
+        path_length,
+        shortened_length,
     }
 }
 
@@ -110,10 +111,11 @@ pub fn bench(
         let goal = scene
             .goal_configuration()
             .map_err(|f| CliError::job(format!("{}: {}", scene.name, f.describe(scene))))?;
+        let world = scene.collision_world();
         for &algorithm in &algorithms {
             let results: Vec<Query> = (1..=queries as u64)
                 .into_par_iter()
-                .map(|seed| run_query(scene, &goal, algorithm, seed))
+                .map(|seed| run_query(scene, &world, &goal, algorithm, seed))
                 .collect();
             let solved: Vec<&Query> = results.iter().filter(|q| q.solved).collect();
             let column = |f: &dyn Fn(&Query) -> f64, only_solved: bool| -> Vec<f64> {

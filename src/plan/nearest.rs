@@ -135,43 +135,6 @@ impl NearestIndex {
         self.nearest_k(q, 1, f64::INFINITY).into_iter().next()
     }
 
-    /// Every item within `radius` of `q`, with squared distances, in insertion order.
-    pub fn within(&self, q: &[f64], radius: f64) -> Vec<(u32, f64)> {
-        let mut out = Vec::new();
-        let r2 = radius * radius;
-        let mut stack = vec![0usize];
-        while let Some(at) = stack.pop() {
-            match &self.nodes[at] {
-                KdNode::Leaf(slots) => {
-                    for &s in slots {
-                        let d = self.distance_sq(s, q);
-                        if d <= r2 {
-                            out.push((s, d));
-                        }
-                    }
-                }
-                KdNode::Split {
-                    dim,
-                    value,
-                    left,
-                    right,
-                } => {
-                    let gap = q[*dim] - value;
-                    if gap < 0.0 || gap * gap <= r2 {
-                        stack.push(*left);
-                    }
-                    if gap >= 0.0 || gap * gap <= r2 {
-                        stack.push(*right);
-                    }
-                }
-            }
-        }
-        out.sort_unstable_by_key(|(s, _)| *s);
-        out.into_iter()
-            .map(|(s, d)| (self.items[s as usize], d))
-            .collect()
-    }
-
     /// The `k` nearest items within `radius` of `q`, nearest first (ties by insertion order).
     ///
     /// Cells are pruned by their full squared distance to `q`, kept incrementally per

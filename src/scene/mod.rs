@@ -9,7 +9,7 @@ use std::fmt;
 use std::path::{Component, Path, PathBuf};
 
 pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
-pub use query::{PlanError, PlanFailure, Planned, SMOOTHING_ROUNDS};
+pub use query::{PlanError, PlanFailure, Planned, SMOOTHING_ROUNDS, Searched};
 pub use validate::{MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES};
 
 use crate::collision::{Ball, CollisionWorld, balls};

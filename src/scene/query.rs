@@ -3,9 +3,10 @@
 use std::time::Instant;
 
 use super::{Goal, Scene};
+use crate::collision::CollisionWorld;
 use crate::plan::{
-    Failure, GoalError, GoalSpec, Prover, SHORTCUT_ROUNDS, Sampler, SearchResult, resolve_goal,
-    search, shorten,
+    Failure, GoalError, GoalSpec, PlannerConfig, Prover, SHORTCUT_ROUNDS, Sampler, SearchResult,
+    resolve_goal, search, shorten,
 };
 use crate::robot::touch_pose;
 use crate::traj::{Smoothed, SmoothingOptions, TrajError, smooth_proven};
@@ -86,14 +87,16 @@ impl Scene {
         })
     }
 
-    /// Resolves the goal, searches with the scene's planner and shortens the path.
+    /// Resolves the goal, searches with the scene's planner, shortens the path and smooths it.
     pub fn plan(&self) -> Result<Planned, PlanError> {
         let began = Instant::now();
         let goal = self
             .goal_configuration()
             .map_err(PlanError::without_search)?;
         let world = self.collision_world();
-        let result = search(&world, &self.start, &goal, &self.planner);
+        let Searched {
+            result, shortened, ..
+        } = self.search_to(&world, &goal, &self.planner);
         let path = match &result.path {
             Ok(p) => p.clone(),
             Err(f) => {
@@ -103,9 +106,7 @@ impl Scene {
                 });
             }
         };
-        let mut prover = Prover::new(&world);
-        let mut sampler = Sampler::new(self.planner.seed ^ 0x5eed, self.robot.limits());
-        let shortened = shorten(&mut prover, &path, &mut sampler, SHORTCUT_ROUNDS);
+        let shortened = shortened.expect("a found path is shortened");
         let plan_ms = began.elapsed().as_secs_f64() * 1e3;
         let began = Instant::now();
         let smoothed = smooth_proven(&world, &shortened, &self.smoothing_options())
@@ -120,6 +121,39 @@ impl Scene {
             smooth_ms: began.elapsed().as_secs_f64() * 1e3,
         })
     }
+
+    /// Searches from the start to `goal` with `config` (the scene's planner, or a variant of
+    /// it) and shortens a found path; the search alone is timed.
+    pub fn search_to(
+        &self,
+        world: &CollisionWorld,
+        goal: &[f64],
+        config: &PlannerConfig,
+    ) -> Searched {
+        let began = Instant::now();
+        let result = search(world, &self.start, goal, config);
+        let search_ms = began.elapsed().as_secs_f64() * 1e3;
+        let shortened = result.path.as_ref().ok().map(|path| {
+            let mut prover = Prover::new(world);
+            let mut sampler = Sampler::new(config.seed ^ 0x5eed, self.robot.limits());
+            shorten(&mut prover, path, &mut sampler, SHORTCUT_ROUNDS)
+        });
+        Searched {
+            result,
+            search_ms,
+            shortened,
+        }
+    }
+}
+
+/// A search and, when it found a path, the path shortened.
+#[derive(Debug, Clone)]
+pub struct Searched {
+    pub result: SearchResult,
+    /// The search alone, without shortening.
+    pub search_ms: f64,
+    /// The found path shortened, every edge proven.
+    pub shortened: Option<Vec<Vec<f64>>>,
 }
 
 impl Scene {

@@ -1,4 +1,4 @@
-//! An independent collision check for the property and random-scene tests.
+//! The tests' independent references: forward kinematics and a collision check.
 //!
 //! Nothing here calls the library's kinematics or distance code: forward kinematics is the
 //! textbook product of 4×4 elementary transforms, and the cylinder–ball distance is computed

@@ -434,7 +434,9 @@ fn hundreds_of_random_edits_keep_the_app_sound() {
         assert_sound(&h, &what);
         // The window's picture, the 3D view's paint callback included, now and then.
         if step % 25 == 0 {
-            let picture = h.render().unwrap_or_else(|e| panic!("{what}: no picture: {e}"));
+            let picture = h
+                .render()
+                .unwrap_or_else(|e| panic!("{what}: no picture: {e}"));
             assert!(picture.width() > 0, "{what}");
         }
     }
