@@ -40,6 +40,34 @@ fn many_joints_at_a_tiny_dt_are_refused_before_allocating() {
     assert_eq!(refused_max(7, 1.0 / 900_000.0), Some(857_142));
 }
 
+/// Fuzzing `armviz traj` found a 2 s trajectory sampled at dt = 4.4e116 s answered with one
+/// sample, at t = 2 s: time 0 was lost when dt exceeds the duration. Both ends are sampled.
+#[test]
+fn a_dt_beyond_the_duration_still_samples_both_ends() {
+    use armviz::scene::builtin_scene;
+    assert_eq!(
+        armviz::traj::sample_times(2.0, 4.4e116).expect("valid"),
+        [0.0, 2.0]
+    );
+    assert_eq!(
+        armviz::traj::sample_times(2.0, 3.0).expect("valid"),
+        [0.0, 2.0]
+    );
+    assert_eq!(armviz::traj::sample_times(0.0, 3.0).expect("valid"), [0.0]);
+    let request = r#"{"waypoints": [[0,0],[1,0.5],[2,0]], "durations": [1,1],
+        "method": "min-jerk", "dt": 4.4e116}"#;
+    let scene = builtin_scene("seed").expect("built in");
+    let answer = armviz::cli::traj_answer(request, &scene, MAX_SAMPLES).expect("an answer");
+    let answer: serde_json::Value = serde_json::from_str(&answer).expect("JSON");
+    let samples = answer["samples"].as_array().expect("samples");
+    let field = |i: usize, key: &str| samples[i][key].clone();
+    assert_eq!(samples.len(), 2);
+    assert_eq!(field(0, "t"), 0.0);
+    assert_eq!(field(0, "q"), serde_json::json!([0.0, 0.0]));
+    assert_eq!(field(1, "t"), 2.0);
+    assert_eq!(field(1, "q"), serde_json::json!([2.0, 0.0]));
+}
+
 /// Random scene 273 of `tests/random_scenes.rs` (RRT-Connect, min-snap): after three
 /// insertion rounds the min-snap QP over durations 0.15–4.3 s stopped at clarabel's iteration
 /// limit and `Scene::plan` failed with "QP solver failed on joint 0: MaxIterations" although

@@ -298,6 +298,8 @@ pub fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>, TrajError> {
     } else {
         ratio.floor() as usize + 1
     };
+    // Time 0 is always a sample: a dt far beyond the duration still gives both ends.
+    let steps = if duration > 0.0 { steps.max(1) } else { 0 };
     let mut times: Vec<f64> = (0..steps).map(|i| i as f64 * dt).collect();
     times.push(duration);
     Ok(times)
