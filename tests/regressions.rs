@@ -41,7 +41,8 @@ fn many_joints_at_a_tiny_dt_are_refused_before_allocating() {
 }
 
 /// Fuzzing `armviz traj` found a 2 s trajectory sampled at dt = 4.4e116 s answered with one
-/// sample, at t = 2 s: time 0 was lost when dt exceeds the duration. Both ends are sampled.
+/// sample, at t = 2 s: time 0 was lost whenever duration / dt rounded to 0 (within 1e-9).
+/// Both ends are sampled.
 #[test]
 fn a_dt_beyond_the_duration_still_samples_both_ends() {
     use armviz::scene::builtin_scene;

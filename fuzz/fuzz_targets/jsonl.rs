@@ -28,10 +28,14 @@ fn present<'a>(value: &'a Value, key: &str) -> Option<&'a Value> {
     value.get(key).filter(|v| !v.is_null())
 }
 
-fn fk(scene: &Scene, answer: &Value) {
+fn fk(scene: &Scene, request: &Value, answer: &Value) {
+    assert_eq!(answer["q"], request["q"], "q is echoed");
     let frames = answer["frames"].as_array().expect("frames");
     assert_eq!(frames.len(), scene.robot.dof());
-    assert!(frames.iter().all(|f| numbers(f).len() == 16));
+    for frame in frames {
+        let m = numbers(frame);
+        assert_eq!(m[12..], [0.0, 0.0, 0.0, 1.0], "a frame's last row");
+    }
     let rows = answer["jacobian"].as_array().expect("jacobian");
     assert_eq!(rows.len(), 6);
     assert!(rows.iter().all(|r| numbers(r).len() == scene.robot.dof()));
@@ -49,16 +53,40 @@ fn check(scene: &Scene, request: &Value, answer: &Value) {
                 ([c[0], c[1], c[2]], b["radius"].as_f64().expect("radius"))
             })
             .collect(),
-        None => scene.obstacles.iter().map(|b| (b.center, b.radius)).collect(),
+        None => scene
+            .obstacles
+            .iter()
+            .map(|b| (b.center, b.radius))
+            .collect(),
     };
     let colliding = answer["colliding"].as_array().expect("colliding");
-    assert_eq!(answer["collides"].as_bool(), Some(!colliding.is_empty()));
+    let collides = answer["collides"].as_bool().expect("collides");
+    assert_eq!(collides, !colliding.is_empty());
     // Huge coordinates may overflow to an infinite distance (JSON null), never below 0.
     if let Some(d) = answer["min_distance"].as_f64() {
         assert!(d >= 0.0, "min_distance {d}");
+        assert_eq!(
+            collides,
+            d < clearance,
+            "min_distance {d}, clearance {clearance}"
+        );
     }
+    if let Some(closest) = present(answer, "closest") {
+        let obstacle = closest["obstacle"].as_u64().expect("obstacle") as usize;
+        let cylinder = closest["cylinder"].as_u64().expect("cylinder") as usize;
+        assert!(obstacle < balls.len() && cylinder < scene.robot.cylinders.len());
+    }
+    // Left-out obstacles (the scene's target) are never reported.
+    let ignored = match present(request, "obstacles") {
+        Some(_) => Vec::new(),
+        None => scene.ignored_obstacles(),
+    };
     for pair in colliding {
         let obstacle = pair["obstacle"].as_u64().expect("obstacle") as usize;
+        assert!(
+            !ignored.contains(&obstacle),
+            "left-out obstacle {obstacle} reported"
+        );
         let distance = pair["distance"].as_f64().expect("finite distance");
         assert!(obstacle < balls.len() && distance >= 0.0 && distance < clearance);
         // A ball far beyond the arm's reach (about 1 m) never collides, however far it is.
@@ -92,7 +120,12 @@ fn ik(scene: &Scene, request: &Value, answer: &Value, failed: bool) {
         .map(numbers)
         .collect();
     assert_eq!(failed, solutions.is_empty());
-    let d = |s: &[f64]| s.iter().zip(&near).map(|(a, b)| (a - b).powi(2)).sum::<f64>();
+    let d = |s: &[f64]| {
+        s.iter()
+            .zip(&near)
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+    };
     for s in &solutions {
         assert!(robot.within_limits(s));
         let (p, r) = pose_error(robot, s, &target);
@@ -132,7 +165,7 @@ fuzz_target!(|data: &[u8]| {
         let request: Value = serde_json::from_str(line).expect("an accepted line is JSON");
         let value: Value = serde_json::from_str(&answer.json).expect("the answer is JSON");
         match command {
-            LineCommand::Fk => fk(scene, &value),
+            LineCommand::Fk => fk(scene, &request, &value),
             LineCommand::Check => check(scene, &request, &value),
             LineCommand::Ik => ik(scene, &request, &value, answer.failure.is_some()),
         }

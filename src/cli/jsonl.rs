@@ -47,30 +47,32 @@ impl LineAnswer {
 /// Answers the lines of one command on one scene; what the scene's lines share (its
 /// collision world) is built once.
 pub struct LineAnswerer<'a> {
-    command: LineCommand,
     scene: &'a Scene,
-    world: Option<CollisionWorld>,
+    answering: Answering,
+}
+
+enum Answering {
+    Fk,
+    Check(CollisionWorld),
+    Ik,
 }
 
 impl<'a> LineAnswerer<'a> {
     pub fn new(command: LineCommand, scene: &'a Scene) -> Self {
-        let world = (command == LineCommand::Check).then(|| scene.collision_world());
-        Self {
-            command,
-            scene,
-            world,
-        }
+        let answering = match command {
+            LineCommand::Fk => Answering::Fk,
+            LineCommand::Check => Answering::Check(scene.collision_world()),
+            LineCommand::Ik => Answering::Ik,
+        };
+        Self { scene, answering }
     }
 
     /// Answers one non-blank line; a bad request is an error of one line.
     pub fn answer(&self, line: &str) -> Result<LineAnswer, String> {
-        let answer = match self.command {
-            LineCommand::Fk => kinematics::fk(&self.scene.robot, parse(line)?),
-            LineCommand::Ik => kinematics::ik(self.scene, parse(line)?),
-            LineCommand::Check => {
-                let world = self.world.as_ref().expect("built for check");
-                check::check(self.scene, world, parse(line)?)
-            }
+        let answer = match &self.answering {
+            Answering::Fk => kinematics::fk(&self.scene.robot, parse(line)?),
+            Answering::Ik => kinematics::ik(self.scene, parse(line)?),
+            Answering::Check(world) => check::check(self.scene, world, parse(line)?),
         };
         // Messages may quote the request (serde's do, `\n` escapes included).
         answer.map_err(|e| one_line(&e).into_owned())

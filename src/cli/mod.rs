@@ -143,10 +143,17 @@ fn gui(path: Option<PathBuf>) -> Result<(), CliError> {
 pub fn run() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(err) => {
-            let code = if err.use_stderr() { 2 } else { 0 };
+        // --help and --version print in full; a usage error is one line, as every failure.
+        Err(err) if !err.use_stderr() => {
             let _ = err.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
+        }
+        Err(err) => {
+            let text = err.render().to_string();
+            let first = text.lines().next().unwrap_or_default();
+            let reason = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("armviz: {reason} (see armviz --help)");
+            return ExitCode::from(2);
         }
     };
     match dispatch(cli) {

@@ -12,7 +12,8 @@ use crate::robot::solve_ik;
 use crate::scene::{Scene, one_line};
 use crate::traj::{
     CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, Method, MinSnapOptions, MoveLOptions,
-    Sample, TimeLaw, TrajError, allocate_durations, min_snap, move_l, move_l_duration, time_scale,
+    Sample, TimeLaw, TrajError, allocate_durations, check_sample_count, min_snap, move_l,
+    move_l_duration, time_scale,
 };
 
 /// The request of CONTRACT.md, plus limit and pose keys (README documents them).
@@ -94,7 +95,8 @@ pub fn traj(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError
 
 /// Answers a trajectory request (the text of a request file) on `scene`'s robot: the JSON
 /// that `armviz traj` prints, or an error of one line. Requests that would sample more than
-/// `max_samples` points are refused before any sampling or IK.
+/// `max_samples` points are refused before they are sampled (a Cartesian one after the IK of
+/// its first pose).
 pub fn traj_answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliError> {
     // Messages may quote the request's text (an unknown key, a method name): one line.
     answer(text, scene, max_samples).map_err(|e| CliError {
@@ -138,14 +140,7 @@ struct SampleBudget {
 impl SampleBudget {
     /// Refuses a motion of `duration` seconds that would need more samples than allowed.
     fn admit(&self, duration: f64) -> Result<(), CliError> {
-        if duration / self.dt + 2.0 > self.max_samples as f64 {
-            return Err(classify(TrajError::TooManySamples {
-                dt: self.dt,
-                duration,
-                max: self.max_samples,
-            }));
-        }
-        Ok(())
+        check_sample_count(duration, self.dt, self.max_samples).map_err(classify)
     }
 }
 

@@ -264,11 +264,20 @@ fn breaks_of(durations: &[f64]) -> Vec<f64> {
     breaks
 }
 
+/// Refuses sampling `duration` every `dt` when that could give more than `max` samples.
+pub fn check_sample_count(duration: f64, dt: f64, max: usize) -> Result<(), TrajError> {
+    if duration / dt + 2.0 > max as f64 {
+        return Err(TrajError::TooManySamples { dt, duration, max });
+    }
+    Ok(())
+}
+
 /// The times `0, dt, 2 dt, ..` up to `duration`, ending at `duration` exactly.
 ///
 /// When `duration` is a multiple of `dt` up to float drift (relative 1e-9) there are
 /// `round(duration / dt) + 1` samples; otherwise the last regular one is followed by
-/// `duration`. Times are `i * dt`, not a running sum, so they do not drift.
+/// `duration`. A positive duration always has at least its two ends (dt beyond the duration
+/// gives `[0, duration]`). Times are `i * dt`, not a running sum, so they do not drift.
 pub fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>, TrajError> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(TrajError::Invalid {
@@ -284,14 +293,8 @@ pub fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>, TrajError> {
             requirement: "finite and >= 0",
         });
     }
+    check_sample_count(duration, dt, MAX_SAMPLES)?;
     let ratio = duration / dt;
-    if ratio + 2.0 > MAX_SAMPLES as f64 {
-        return Err(TrajError::TooManySamples {
-            dt,
-            duration,
-            max: MAX_SAMPLES,
-        });
-    }
     let nearest = ratio.round();
     let steps = if (ratio - nearest).abs() <= 1e-9 * nearest.max(1.0) {
         nearest as usize

@@ -36,7 +36,11 @@ pub fn drag_row(
         .clamp_existing_to_range(false);
     let changed = ui.add(style(widget)).labelled_by(name.id).changed();
     ui.end_row();
-    (changed && v != value && !v.is_nan()).then(|| v.clamp(*range.start(), *range.end()))
+    if !changed || v.is_nan() {
+        return None;
+    }
+    let v = v.clamp(*range.start(), *range.end());
+    (v != value).then_some(v)
 }
 
 /// A button named for assistive technology (and kittest) when its text is only a symbol.

@@ -3,23 +3,23 @@
 //! moved, planner and trajectory settings set through AccessKit (which, unlike a drag, can
 //! ask for any number), Plan and Cancel pressed. After every edit the app has not panicked,
 //! the scene it holds is one a scene file could hold, the pendant's pose is within the
-//! robot's limits and the 3D frame builds (and every 25 edits, renders); a robot edit is either in the robot or shown as
-//! an inline error while the last valid robot stays.
+//! robot's limits and the 3D frame builds (every 25 edits the window is rendered too); a
+//! robot edit is either in the robot or shown as an inline error while the last valid robot
+//! stays.
 
 use std::ops::RangeInclusive;
 use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{harness, seed};
 use crate::app::ArmvizApp;
 use crate::app::files::scene_toml;
-use crate::plan::MAX_ITERATIONS;
-use crate::robot::Robot;
-use crate::scene::{MIN_DT, Scene};
+use crate::robot::{Robot, pose_from_rpy};
+use crate::scene::Scene;
 
 const EDITS: usize = 300;
 /// The inline error of the robot editor ends with this.
@@ -103,67 +103,31 @@ impl Cell {
     }
 }
 
-/// A drag value of the side panel, in the units it shows.
+/// A drag value of the side panel, read in the units it shows; its range is the widget's own
+/// (published through AccessKit).
 struct Drag {
     label: &'static str,
-    range: RangeInclusive<f64>,
     read: fn(&Scene) -> f64,
     /// Stored as an integer (truncated).
     whole: bool,
 }
 
 fn settings() -> Vec<Drag> {
-    let drag = |label, range, read, whole| Drag {
-        label,
-        range,
-        read,
-        whole,
-    };
+    let drag = |label, read, whole| Drag { label, read, whole };
     vec![
-        drag(
-            "Step (°)",
-            0.01..=20.0,
-            |s: &Scene| s.planner.step.to_degrees(),
-            false,
-        ),
-        drag("Kp", 0.0..=20.0, |s: &Scene| s.planner.kp, false),
+        drag("Step (°)", |s: &Scene| s.planner.step.to_degrees(), false),
+        drag("Kp", |s: &Scene| s.planner.kp, false),
         drag(
             "Max iterations",
-            1.0..=MAX_ITERATIONS as f64,
             |s: &Scene| s.planner.max_iterations as f64,
             true,
         ),
-        drag(
-            "Clearance (mm)",
-            0.0..=200.0,
-            |s: &Scene| s.clearance * 1e3,
-            false,
-        ),
-        drag("Seed", 0.0..=1e15, |s: &Scene| s.planner.seed as f64, true),
-        drag(
-            "Range (°)",
-            0.5..=180.0,
-            |s: &Scene| s.planner.range.to_degrees(),
-            false,
-        ),
-        drag(
-            "v max (rad/s)",
-            0.01..=20.0,
-            |s: &Scene| s.trajectory.v_max,
-            false,
-        ),
-        drag(
-            "a max (rad/s²)",
-            0.01..=100.0,
-            |s: &Scene| s.trajectory.a_max,
-            false,
-        ),
-        drag(
-            "dt (ms)",
-            MIN_DT * 1e3..=1000.0,
-            |s: &Scene| s.trajectory.dt * 1e3,
-            false,
-        ),
+        drag("Clearance (mm)", |s: &Scene| s.clearance * 1e3, false),
+        drag("Seed", |s: &Scene| s.planner.seed as f64, true),
+        drag("Range (°)", |s: &Scene| s.planner.range.to_degrees(), false),
+        drag("v max (rad/s)", |s: &Scene| s.trajectory.v_max, false),
+        drag("a max (rad/s²)", |s: &Scene| s.trajectory.a_max, false),
+        drag("dt (ms)", |s: &Scene| s.trajectory.dt * 1e3, false),
     ]
 }
 
@@ -181,8 +145,16 @@ fn assert_sound(h: &Harness<'_, ArmvizApp>, what: &str) {
     let app = h.state();
     let model = &app.model;
     let text = scene_toml(&model.scene).unwrap_or_else(|e| panic!("{what}: cannot save: {e}"));
-    let back = Scene::parse(&text, "edited.toml", None)
+    let mut back = Scene::parse(&text, "edited.toml", None)
         .unwrap_or_else(|e| panic!("{what}: the scene is no longer a valid file: {e}"));
+    // The base is saved as roll/pitch/yaw, which may round its matrix by an ulp.
+    let saved_base = back.robot.base.to_homogeneous();
+    let base_error = (saved_base - model.scene.robot.base.to_homogeneous()).norm();
+    assert!(
+        base_error < 1e-12,
+        "{what}: the saved base reads back {base_error} off"
+    );
+    back.robot.base = model.scene.robot.base;
     assert_eq!(
         back, model.scene,
         "{what}: the saved scene reads back differently"
@@ -260,11 +232,26 @@ impl Editor {
                 typed.is_some_and(f64::is_finite),
                 "{what}: accepted without an error"
             );
-            let read = cell.read(robot).expect("the cell's value is in the robot");
-            assert!(
-                close(read, typed.unwrap()),
-                "{what}: the robot holds {read}"
-            );
+            if let Cell::Base(_) = cell {
+                // Angles read back from the pose wrap; the pose itself must be the cells'.
+                let v: Vec<f64> = (0..6)
+                    .map(|f| {
+                        let text = h.get_by_label(&Cell::Base(f).label()).value();
+                        Cell::Base(f)
+                            .parse(&text.unwrap_or_default())
+                            .expect("accepted cells parse")
+                    })
+                    .collect();
+                let expected = pose_from_rpy([v[0], v[1], v[2]], [v[3], v[4], v[5]]);
+                let error = (expected.to_homogeneous() - robot.base.to_homogeneous()).norm();
+                assert!(error < 1e-9, "{what}: the base is {error} off the cells");
+            } else {
+                let read = cell.read(robot).expect("the cell's value is in the robot");
+                assert!(
+                    close(read, typed.unwrap()),
+                    "{what}: the robot holds {read}"
+                );
+            }
             self.accepted_robot_edits += 1;
             self.repairs.clear();
         }
@@ -320,13 +307,18 @@ impl Editor {
         &mut self,
         h: &mut Harness<'_, ArmvizApp>,
         label: &str,
-        range: RangeInclusive<f64>,
         read: impl Fn(&Scene) -> f64,
         whole: bool,
     ) -> String {
         let before = read(&h.state().model.scene);
+        let widget = h.get_by_label(label);
+        let range = {
+            let node = widget.accesskit_node();
+            let bound = |b: Option<f64>| b.unwrap_or_else(|| panic!("{label} has no range"));
+            bound(node.min_numeric_value())..=bound(node.max_numeric_value())
+        };
         let v = self.random_number(before, &range);
-        h.get_by_label(label).set_value_accesskit(v);
+        widget.set_value_accesskit(v);
         settle(h);
         let after = read(&h.state().model.scene);
         let what = format!("{label} set to {v}");
@@ -369,13 +361,7 @@ impl Editor {
                 }
                 assert_eq!(h.state().model.selected, Some(k));
                 let field = self.rng.random_range(0..4);
-                let (label, range) = match field {
-                    3 => ("radius (m)", 0.005..=2.0),
-                    axis => (
-                        ["centre x (m)", "centre y (m)", "centre z (m)"][axis],
-                        -10.0..=10.0,
-                    ),
-                };
+                let label = ["centre x (m)", "centre y (m)", "centre z (m)", "radius (m)"][field];
                 let read = move |s: &Scene| {
                     let ball = s.obstacles[k];
                     if field == 3 {
@@ -384,10 +370,7 @@ impl Editor {
                         ball.center[field]
                     }
                 };
-                format!(
-                    "obstacle {k}: {}",
-                    self.set_drag(h, label, range, read, false)
-                )
+                format!("obstacle {k}: {}", self.set_drag(h, label, read, false))
             }
             _ => "no obstacle to edit".into(),
         }
@@ -395,16 +378,14 @@ impl Editor {
 
     fn setting_edit(&mut self, h: &mut Harness<'_, ArmvizApp>) -> String {
         let drag = &self.drags[self.rng.random_range(0..self.drags.len())];
-        let (label, range, read, whole) = (drag.label, drag.range.clone(), drag.read, drag.whole);
-        self.set_drag(h, label, range, read, whole)
+        let (label, read, whole) = (drag.label, drag.read, drag.whole);
+        self.set_drag(h, label, read, whole)
     }
 
     fn press(&mut self, h: &mut Harness<'_, ArmvizApp>, button: &str) -> String {
-        // Disabled while (not) planning: then the press is simply not possible.
-        if let Some(node) = h.query_by_label(button) {
-            node.click_accesskit();
-            settle(h);
-        }
+        // Plan is disabled while planning and Cancel while not: such a press does nothing.
+        h.get_by_label(button).click_accesskit();
+        settle(h);
         format!("press {button}")
     }
 }
@@ -434,10 +415,9 @@ fn hundreds_of_random_edits_keep_the_app_sound() {
         assert_sound(&h, &what);
         // The window's picture, the 3D view's paint callback included, now and then.
         if step % 25 == 0 {
-            let picture = h
-                .render()
-                .unwrap_or_else(|e| panic!("{what}: no picture: {e}"));
-            assert!(picture.width() > 0, "{what}");
+            if let Err(e) = h.render() {
+                panic!("{what}: the window does not render: {e}");
+            }
         }
     }
     // Both outcomes of a robot edit were exercised.
