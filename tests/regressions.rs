@@ -250,3 +250,24 @@ fn messages_quoting_user_text_stay_one_line() {
         "scene `two\\nlines` has no [goal]",
     );
 }
+
+/// The random-edit GUI test showed `a = -1e300` reported with its 301 digits spelled out;
+/// messages now write such numbers in exponent notation (ordinary ones as typed).
+#[test]
+fn huge_and_tiny_numbers_are_written_in_exponent_notation() {
+    use armviz::scene::{Scene, builtin_scene_text};
+    let seed = builtin_scene_text("seed").expect("built in");
+    let error = |from: &str, to: &str| {
+        let text = seed.replacen(from, to, 1);
+        assert_ne!(text, seed, "`{from}` is in the seed scene");
+        Scene::parse(&text, "edited.toml", None)
+            .expect_err("invalid")
+            .to_string()
+    };
+    let message = error("radius = 0.10", "radius = -1e300");
+    assert!(message.contains("1e300 is out of range"), "{message}");
+    let message = error("radius = 0.10", "radius = -1e-300");
+    assert!(message.contains("must be > 0, got -1e-300"), "{message}");
+    let message = error("radius = 0.10", "radius = -0.25");
+    assert!(message.contains("must be > 0, got -0.25"), "{message}");
+}

@@ -102,7 +102,7 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
                 ("radius", Value::Float(b.radius)),
             ])
         })
-        .collect();
+        .collect::<Vec<_>>();
     let goal = match &scene.goal {
         Some(Goal::Joints(q)) => Some(table([("q", float_list(q))])),
         Some(Goal::Target(k)) => Some(table([("target", Value::Integer(*k as i64))])),
@@ -148,7 +148,11 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
         ("name", Some(Value::String(scene.name.clone()))),
         ("clearance", Some(Value::Float(scene.clearance))),
         ("robot", Some(Value::Table(robot_table(&scene.robot)))),
-        ("obstacles", Some(Value::Array(obstacles))),
+        // An empty `obstacles = []` would land in the table before it: leave the key out.
+        (
+            "obstacles",
+            (!obstacles.is_empty()).then_some(Value::Array(obstacles)),
+        ),
         ("start", Some(table([("q", float_list(&scene.start))]))),
         ("goal", goal),
         ("planner", Some(Value::Table(planner))),

@@ -53,7 +53,7 @@ pub struct LineAnswerer<'a> {
 
 enum Answering {
     Fk,
-    Check(CollisionWorld),
+    Check(Box<CollisionWorld>),
     Ik,
 }
 
@@ -61,7 +61,7 @@ impl<'a> LineAnswerer<'a> {
     pub fn new(command: LineCommand, scene: &'a Scene) -> Self {
         let answering = match command {
             LineCommand::Fk => Answering::Fk,
-            LineCommand::Check => Answering::Check(scene.collision_world()),
+            LineCommand::Check => Answering::Check(Box::new(scene.collision_world())),
             LineCommand::Ik => Answering::Ik,
         };
         Self { scene, answering }

@@ -72,7 +72,7 @@ impl Source<'_> {
             return Err(self.at(
                 value,
                 key,
-                format!("{v} is out of range (|x| <= {MAX_LENGTH})"),
+                format!("{} is out of range (|x| <= {MAX_LENGTH})", shown(v)),
             ));
         }
         Ok(v)
@@ -93,7 +93,7 @@ impl Source<'_> {
     fn positive(&self, value: &Spanned<f64>, key: &str) -> Result<f64, SceneError> {
         let v = self.finite(value, key)?;
         if v <= 0.0 {
-            return Err(self.at(value, key, format!("must be > 0, got {v}")));
+            return Err(self.at(value, key, format!("must be > 0, got {}", shown(v))));
         }
         Ok(v)
     }
@@ -104,7 +104,11 @@ impl Source<'_> {
             return Err(self.at(
                 value,
                 key,
-                format!("lower limit {lo} must be < upper limit {hi}"),
+                format!(
+                    "lower limit {} must be < upper limit {}",
+                    shown(lo),
+                    shown(hi)
+                ),
             ));
         }
         Ok([lo, hi])
@@ -314,7 +318,13 @@ fn joint_vector(
             return Err(src.at(
                 value,
                 key,
-                format!("joint {} = {v} is outside its limits [{lo}, {hi}]", j + 1),
+                format!(
+                    "joint {} = {} is outside its limits [{}, {}]",
+                    j + 1,
+                    shown(*v),
+                    shown(lo),
+                    shown(hi)
+                ),
             ));
         }
     }
@@ -412,7 +422,7 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
     if let Some(k) = &p.kp {
         let kp = src.finite(k, "planner.kp")?;
         if kp < 0.0 {
-            return Err(src.at(k, "planner.kp", format!("must be >= 0, got {kp}")));
+            return Err(src.at(k, "planner.kp", format!("must be >= 0, got {}", shown(kp))));
         }
         config.kp = kp;
     }
@@ -440,7 +450,7 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
             return Err(src.at(
                 b,
                 "planner.goal_bias",
-                format!("must be in [0, 1], got {v}"),
+                format!("must be in [0, 1], got {}", shown(v)),
             ));
         }
         config.goal_bias = Some(v);
@@ -471,7 +481,7 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
             return Err(src.at(
                 dt,
                 "trajectory.dt",
-                format!("must be >= {} s, got {v}", super::MIN_DT),
+                format!("must be >= {} s, got {}", super::MIN_DT, shown(v)),
             ));
         }
         settings.dt = v;
@@ -500,7 +510,7 @@ pub fn scene_from_file(
         Some(c) => {
             let v = src.finite(c, "clearance")?;
             if v < 0.0 {
-                return Err(src.at(c, "clearance", format!("must be >= 0, got {v}")));
+                return Err(src.at(c, "clearance", format!("must be >= 0, got {}", shown(v))));
             }
             v
         }
@@ -550,4 +560,14 @@ pub fn scene_from_file(
         planner: planner(src, file.planner.as_ref())?,
         trajectory: trajectory(src, file.trajectory.as_ref())?,
     })
+}
+
+/// A number for a message: as Display writes it, but in exponent notation where Display would
+/// spell out hundreds of digits (1e300) or leading zeros (1e-300).
+fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }

@@ -283,4 +283,10 @@ fn saved_toml_reads_back_for_every_goal_kind() {
         let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
         assert_eq!(back, scene, "{text}");
     }
+    // No obstacles at all.
+    scene.goal = None;
+    scene.obstacles.clear();
+    let text = super::files::scene_toml(&scene).expect("encodes");
+    let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
+    assert_eq!(back, scene, "{text}");
 }

@@ -1,9 +1,9 @@
-//! A few hundred random edits through the panels' widgets: DH, base and cylinder cells typed
-//! with ordinary and absurd text, cylinders added and removed, obstacles added, removed and
-//! moved, planner and trajectory settings set through AccessKit (which, unlike a drag, can
-//! ask for any number), Plan and Cancel pressed. After every edit the app has not panicked,
-//! the scene it holds is one a scene file could hold, the pendant's pose is within the
-//! robot's limits and the 3D frame builds (every 25 edits the window is rendered too); a
+//! Three sequences of 300 random edits through the panels' widgets: DH, base and cylinder
+//! cells typed with ordinary and absurd text, cylinders added and removed, obstacles added,
+//! removed and moved, planner and trajectory settings set through AccessKit (which, unlike a
+//! drag, can ask for any number), Plan and Cancel pressed. After every edit the app has not
+//! panicked, the scene it holds is one a scene file could hold, the pendant's pose is within
+//! the robot's limits and the 3D frame builds (every 25 edits the window is rendered too); a
 //! robot edit is either in the robot or shown as an inline error while the last valid robot
 //! stays.
 
@@ -15,13 +15,15 @@ use egui_kittest::kittest::{NodeT, Queryable};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{harness, seed};
+use super::harness;
 use crate::app::ArmvizApp;
 use crate::app::files::scene_toml;
 use crate::robot::{Robot, pose_from_rpy};
 use crate::scene::Scene;
 
+/// Edits per sequence, and the sequences' seeds (each on a fresh window).
 const EDITS: usize = 300;
+const SEQUENCES: [u64; 3] = [0x5eed_ed17, 0x1234, 0x77];
 /// The inline error of the robot editor ends with this.
 const ROBOT_KEPT: &str = "the last valid robot is kept";
 
@@ -259,7 +261,7 @@ impl Editor {
     }
 
     fn robot_edit(&mut self, h: &mut Harness<'_, ArmvizApp>) -> String {
-        if !self.repairs.is_empty() && self.rng.random_bool(0.4) {
+        if !self.repairs.is_empty() && self.rng.random_bool(0.7) {
             let (cell, text) = self
                 .repairs
                 .swap_remove(self.rng.random_range(0..self.repairs.len()));
@@ -284,6 +286,15 @@ impl Editor {
                 h.get_by_label(&format!("remove cylinder {i}"))
                     .click_accesskit();
                 settle(h);
+                // The rows below move up; a repair of the removed row is not needed.
+                self.repairs.retain_mut(|(cell, _)| match cell {
+                    Cell::Cylinder(row, _) if *row == i => false,
+                    Cell::Cylinder(row, _) if *row > i => {
+                        *row -= 1;
+                        true
+                    }
+                    _ => true,
+                });
                 format!("remove cylinder {i}")
             }
             _ => {
@@ -392,12 +403,19 @@ impl Editor {
 
 #[test]
 fn hundreds_of_random_edits_keep_the_app_sound() {
-    let mut h = harness(seed());
+    for seed in SEQUENCES {
+        edit_at_random(seed);
+    }
+}
+
+/// `EDITS` random edits on a fresh window, drawn from `seed`.
+fn edit_at_random(seed: u64) {
+    let mut h = harness(super::seed());
     settle(&mut h);
     h.get_by_label("Robot").click_accesskit();
     settle(&mut h);
     let mut editor = Editor {
-        rng: ChaCha8Rng::seed_from_u64(0x5eed_ed17),
+        rng: ChaCha8Rng::seed_from_u64(seed),
         drags: settings(),
         repairs: Vec::new(),
         accepted_robot_edits: 0,
@@ -411,25 +429,20 @@ fn hundreds_of_random_edits_keep_the_app_sound() {
             95..=97 => editor.press(&mut h, "Plan"),
             _ => editor.press(&mut h, "Cancel"),
         };
-        let what = format!("edit {step}: {what}");
+        let what = format!("sequence {seed:#x}, edit {step}: {what}");
         assert_sound(&h, &what);
         // The window's picture, the 3D view's paint callback included, now and then.
-        if step % 25 == 0 {
-            if let Err(e) = h.render() {
-                panic!("{what}: the window does not render: {e}");
-            }
+        if step % 25 == 0
+            && let Err(e) = h.render()
+        {
+            panic!("{what}: the window does not render: {e}");
         }
     }
     // Both outcomes of a robot edit were exercised.
+    let (accepted, rejected) = (editor.accepted_robot_edits, editor.rejected_robot_edits);
     assert!(
-        editor.accepted_robot_edits > 20,
-        "{}",
-        editor.accepted_robot_edits
-    );
-    assert!(
-        editor.rejected_robot_edits > 20,
-        "{}",
-        editor.rejected_robot_edits
+        accepted > 20 && rejected > 20,
+        "sequence {seed:#x}: {accepted} robot edits accepted, {rejected} rejected"
     );
 
     // A plan still running is cancelled, and the worker answers.
@@ -438,10 +451,10 @@ fn hundreds_of_random_edits_keep_the_app_sound() {
     while h.state().worker.busy().is_some() {
         assert!(
             began.elapsed() < Duration::from_secs(60),
-            "the worker does not stop"
+            "sequence {seed:#x}: the worker does not stop"
         );
         std::thread::sleep(Duration::from_millis(20));
         h.step();
     }
-    assert_sound(&h, "after the last edit");
+    assert_sound(&h, &format!("sequence {seed:#x}, after the last edit"));
 }
