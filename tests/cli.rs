@@ -368,3 +368,33 @@ fn a_missing_scene_file_is_named() {
         stderr(&out)
     );
 }
+
+#[test]
+fn bad_arguments_are_one_line_with_the_usage() {
+    for (args, reason, usage) in [
+        (
+            &["plan", "seed", "--bogus"][..],
+            "unexpected argument '--bogus'",
+            "armviz plan",
+        ),
+        (
+            &["plan"][..],
+            "required arguments were not provided: <SCENE>",
+            "armviz plan",
+        ),
+        (&["snapshot", "seed"][..], "--out <OUT>", "armviz snapshot"),
+    ] {
+        let out = armviz(args, "");
+        let text = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {text}");
+        assert_eq!(text.lines().count(), 1, "{args:?}: {text}");
+        assert!(
+            text.contains(reason) && text.contains(&format!("(usage: {usage}")),
+            "{args:?}: {text}"
+        );
+    }
+    // Help is not an error: it prints in full and exits 0.
+    let help = armviz(&["--help"], "");
+    assert_eq!(help.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&help.stdout).lines().count() > 5);
+}

@@ -139,6 +139,22 @@ fn gui(path: Option<PathBuf>) -> Result<(), CliError> {
     crate::app::run(scene, file).map_err(CliError::job)
 }
 
+/// clap's usage error in one line: its first paragraph (the reason, which may run over lines
+/// such as a list of missing arguments) and its usage line.
+fn usage_error_line(rendered: &str) -> String {
+    let reason: Vec<&str> = rendered
+        .lines()
+        .map(str::trim)
+        .take_while(|line| !line.is_empty())
+        .collect();
+    let reason = reason.join(" ");
+    let reason = reason.strip_prefix("error: ").unwrap_or(&reason);
+    match rendered.lines().find_map(|l| l.strip_prefix("Usage: ")) {
+        Some(usage) => format!("{reason} (usage: {usage})"),
+        None => reason.to_string(),
+    }
+}
+
 /// Runs the command line and returns the process exit status.
 pub fn run() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -149,10 +165,7 @@ pub fn run() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(err) => {
-            let text = err.render().to_string();
-            let first = text.lines().next().unwrap_or_default();
-            let reason = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("armviz: {reason} (see armviz --help)");
+            eprintln!("armviz: {}", usage_error_line(&err.render().to_string()));
             return ExitCode::from(2);
         }
     };
