@@ -29,7 +29,12 @@ fn present<'a>(value: &'a Value, key: &str) -> Option<&'a Value> {
 }
 
 fn fk(scene: &Scene, request: &Value, answer: &Value) {
-    assert_eq!(answer["q"], request["q"], "q is echoed");
+    // Echoed as a float (2 comes back as 2.0), to JSON's rounding.
+    let (echoed, sent) = (numbers(&answer["q"]), numbers(&request["q"]));
+    assert_eq!(echoed.len(), sent.len());
+    for (e, s) in echoed.iter().zip(&sent) {
+        assert!((e - s).abs() <= 1e-15 * s.abs(), "q echoed as {echoed:?}, sent {sent:?}");
+    }
     let frames = answer["frames"].as_array().expect("frames");
     assert_eq!(frames.len(), scene.robot.dof());
     for frame in frames {
