@@ -271,3 +271,50 @@ fn huge_and_tiny_numbers_are_written_in_exponent_notation() {
     let message = error("radius = 0.10", "radius = -0.25");
     assert!(message.contains("must be > 0, got -0.25"), "{message}");
 }
+
+/// Fuzzing the robot TOML found an 8-joint arm whose joints span up to 10⁴ rad: IK listed
+/// every 2π-shift of every solution, 4 per joint, 4⁸ per solution (48 128 solutions, seconds
+/// of work; more joints would exhaust memory). Shifts are now the nearest to the reference,
+/// at most 64 variants per solution, the nearest always among them.
+#[test]
+fn joints_spanning_many_turns_do_not_multiply_ik_solutions() {
+    use armviz::robot::ik::{NumericIkOptions, pose_error};
+    use armviz::robot::solve_ik;
+    use armviz::scene::parse_robot;
+    let mut text = String::from("name = \"wide\"\nconvention = \"modified\"\n");
+    for j in 0..8 {
+        let alpha = if j % 2 == 0 {
+            -1.5707963267948966
+        } else {
+            1.5707963267948966
+        };
+        text.push_str(&format!(
+            "[[links]]\nalpha = {alpha}\na = 0.0\nd = 0.15\noffset = 0.0\nlimits = [-4.0, 9987.0]\n"
+        ));
+    }
+    let robot = parse_robot(&text, "wide.toml").expect("a valid robot");
+    let q: Vec<f64> = vec![0.3, -0.2, 0.4, 0.1, -0.5, 0.2, 0.3, -0.1];
+    let target = robot.tool_pose(&q);
+    let near = vec![100.0; 8];
+    let solutions = solve_ik(&robot, &target, &near);
+    let starts = NumericIkOptions::default().restarts + 1;
+    assert!(!solutions.is_empty());
+    assert!(
+        solutions.len() <= 64 * starts,
+        "{} solutions",
+        solutions.len()
+    );
+    for s in &solutions {
+        assert!(robot.within_limits(s));
+        let (p, r) = pose_error(&robot, s, &target);
+        assert!(p.norm() <= 1e-9 && r.norm() <= 1e-9);
+    }
+    // The solution nearest the reference is shifted next to it: each joint within half a turn.
+    let nearest = &solutions[0];
+    assert!(
+        nearest
+            .iter()
+            .all(|v| (v - 100.0).abs() <= std::f64::consts::PI + 1e-9),
+        "{nearest:?}"
+    );
+}

@@ -140,7 +140,7 @@ pub fn solve(robot: &Robot, target: &Pose, near: &[f64]) -> Vec<Vec<f64>> {
                 None => continue,
             }
         };
-        solutions.extend(limit_shifts(robot, &q));
+        solutions.extend(limit_shifts(robot, &q, near));
     }
     dedupe_and_sort(solutions, near)
 }

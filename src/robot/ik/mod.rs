@@ -58,8 +58,14 @@ pub fn solve_ik(robot: &Robot, target: &Pose, near: &[f64]) -> Vec<Vec<f64>> {
     }
 }
 
-/// Every 2π-shift of `q` (joint by joint) that lies within the limits.
-fn limit_shifts(robot: &Robot, q: &[f64]) -> Vec<Vec<f64>> {
+/// Most 2π-shifted variants of one solution: every joint whose limits span more than a turn
+/// would otherwise multiply them (4 shifts on each of 8 joints gave 65 536 variants).
+const MAX_SHIFT_VARIANTS: usize = 64;
+
+/// The 2π-shifts of `q` (joint by joint) within the limits: per joint the shift nearest
+/// `near` and, while fewer than [`MAX_SHIFT_VARIANTS`] variants are held, the next nearest.
+/// The variant nearest `near` is always among them.
+fn limit_shifts(robot: &Robot, q: &[f64], near: &[f64]) -> Vec<Vec<f64>> {
     // The common case: limits narrower than a turn leave at most one shift per joint.
     let narrow = robot.links.iter().all(|l| l.limits[1] - l.limits[0] < TAU);
     if narrow {
@@ -75,16 +81,32 @@ fn limit_shifts(robot: &Robot, q: &[f64]) -> Vec<Vec<f64>> {
         return vec![single];
     }
     let mut out = vec![Vec::with_capacity(q.len())];
-    for (link, &value) in robot.links.iter().zip(q) {
+    for (j, (link, &value)) in robot.links.iter().zip(q).enumerate() {
         let [lo, hi] = link.limits;
-        let first = ((lo - value) / TAU).ceil() as i64;
-        let last = ((hi - value) / TAU).floor() as i64;
-        // A huge limit span would multiply branches without bound; take the nearest few.
-        let shifts: Vec<f64> = (first..=last)
-            .take(4)
-            .map(|k| value + k as f64 * TAU)
+        let reference = near.get(j).copied().unwrap_or(value);
+        let nearest = ((reference - value) / TAU).round();
+        let mut shifts: Vec<f64> = [nearest - 1.0, nearest, nearest + 1.0]
+            .iter()
+            .map(|k| value + k * TAU)
             .filter(|v| *v >= lo && *v <= hi)
             .collect();
+        if shifts.is_empty() {
+            // The reference lies far outside the limits: the shift nearest it is at a limit.
+            let first = value + ((lo - value) / TAU).ceil() * TAU;
+            let last = value + ((hi - value) / TAU).floor() * TAU;
+            shifts = [first, last]
+                .into_iter()
+                .filter(|v| *v >= lo && *v <= hi)
+                .collect();
+        }
+        shifts.sort_by(|a, b| (a - reference).abs().total_cmp(&(b - reference).abs()));
+        shifts.dedup();
+        let keep = if out.len() * 2 <= MAX_SHIFT_VARIANTS {
+            2
+        } else {
+            1
+        };
+        shifts.truncate(keep);
         if shifts.is_empty() {
             return Vec::new();
         }

@@ -50,7 +50,7 @@ pub fn solve_numeric(
     for start in starts {
         if let Some(q) = descend(robot, target, start, options.max_iterations) {
             solutions.extend(
-                limit_shifts(robot, &q)
+                limit_shifts(robot, &q, near)
                     .into_iter()
                     .filter(|s| reaches(robot, s, target)),
             );
