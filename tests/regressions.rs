@@ -284,9 +284,9 @@ fn joints_spanning_many_turns_do_not_multiply_ik_solutions() {
     let mut text = String::from("name = \"wide\"\nconvention = \"modified\"\n");
     for j in 0..8 {
         let alpha = if j % 2 == 0 {
-            -1.5707963267948966
+            -std::f64::consts::FRAC_PI_2
         } else {
-            1.5707963267948966
+            std::f64::consts::FRAC_PI_2
         };
         text.push_str(&format!(
             "[[links]]\nalpha = {alpha}\na = 0.0\nd = 0.15\noffset = 0.0\nlimits = [-4.0, 9987.0]\n"
