@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::jsonl::{LineAnswer, joint_vector};
+use super::line::{LineAnswer, joint_vector};
 use crate::collision::{Ball, CollisionWorld, PairDistance};
 use crate::scene::Scene;
 

@@ -3,10 +3,10 @@
 
 use std::io::{BufRead, BufWriter, Write};
 
-use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use super::CliError;
+use super::line::LineAnswer;
 use super::{check, kinematics};
 use crate::collision::CollisionWorld;
 use crate::scene::{Scene, one_line};
@@ -17,31 +17,6 @@ pub enum LineCommand {
     Fk,
     Check,
     Ik,
-}
-
-/// What one input line produced.
-#[derive(Debug)]
-pub struct LineAnswer {
-    /// The answer, one line of JSON.
-    pub json: String,
-    /// Set when the job failed for this line (the answer is still written; exit 1 at the end).
-    pub failure: Option<String>,
-}
-
-impl LineAnswer {
-    pub(super) fn output(value: &impl Serialize) -> Self {
-        Self {
-            json: serde_json::to_string(value).expect("answers hold only serialisable values"),
-            failure: None,
-        }
-    }
-
-    pub(super) fn failed(value: &impl Serialize, reason: impl Into<String>) -> Self {
-        Self {
-            failure: Some(reason.into()),
-            ..Self::output(value)
-        }
-    }
 }
 
 /// Answers the lines of one command on one scene; what the scene's lines share (its
@@ -112,20 +87,6 @@ pub fn process(answerer: &LineAnswerer) -> Result<(), CliError> {
         return Err(CliError::job(format!(
             "{failures} line(s) could not be answered"
         )));
-    }
-    Ok(())
-}
-
-/// Checks a joint vector's length and finiteness.
-pub fn joint_vector(q: &[f64], dof: usize, key: &str) -> Result<(), String> {
-    if q.len() != dof {
-        return Err(format!(
-            "{key} has {} values, the robot has {dof} joints",
-            q.len()
-        ));
-    }
-    if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(format!("{key}[{j}] = {v} is not a finite number"));
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3, Rotation3, Translation3};
 use serde::{Deserialize, Serialize};
 
-use super::jsonl::{LineAnswer, joint_vector};
+use super::line::{LineAnswer, joint_vector};
 use crate::robot::{Pose, Robot, solve_ik};
 use crate::scene::Scene;
 

@@ -5,6 +5,7 @@ mod bench;
 mod check;
 mod jsonl;
 mod kinematics;
+mod line;
 mod plan;
 mod snapshot;
 mod traj;
@@ -15,7 +16,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::scene::{Scene, builtin_scene, one_line};
-pub use jsonl::{LineAnswer, LineAnswerer, LineCommand};
+pub use jsonl::{LineAnswerer, LineCommand};
+pub use line::LineAnswer;
 pub use traj::traj_answer;
 
 /// A failure with its exit status.

@@ -1,0 +1,42 @@
+//! One answered line of the JSON Lines commands, and the checks their handlers share.
+
+use serde::Serialize;
+
+/// What one input line produced.
+#[derive(Debug)]
+pub struct LineAnswer {
+    /// The answer, one line of JSON.
+    pub json: String,
+    /// Set when the job failed for this line (the answer is still written; exit 1 at the end).
+    pub failure: Option<String>,
+}
+
+impl LineAnswer {
+    pub(super) fn output(value: &impl Serialize) -> Self {
+        Self {
+            json: serde_json::to_string(value).expect("answers hold only serialisable values"),
+            failure: None,
+        }
+    }
+
+    pub(super) fn failed(value: &impl Serialize, reason: impl Into<String>) -> Self {
+        Self {
+            failure: Some(reason.into()),
+            ..Self::output(value)
+        }
+    }
+}
+
+/// Checks a joint vector's length and finiteness.
+pub fn joint_vector(q: &[f64], dof: usize, key: &str) -> Result<(), String> {
+    if q.len() != dof {
+        return Err(format!(
+            "{key} has {} values, the robot has {dof} joints",
+            q.len()
+        ));
+    }
+    if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(format!("{key}[{j}] = {v} is not a finite number"));
+    }
+    Ok(())
+}
