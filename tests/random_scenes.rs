@@ -103,6 +103,8 @@ struct Counts {
     unsolved: [usize; 3],
     /// Plans whose trajectory fell back to stopping at each waypoint.
     stops_at_waypoints: usize,
+    /// Min-snap plans whose QP stalled, smoothed with min-jerk instead.
+    min_jerk_instead: usize,
     /// Configurations the independent check evaluated.
     checked: usize,
     invalid: Vec<String>,
@@ -190,6 +192,8 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
             local.invalid.extend(errors);
             if planned.smoothed.stops_at_waypoints {
                 local.stops_at_waypoints += 1;
+            } else if planned.smoothed.method != method {
+                local.min_jerk_instead += 1;
             }
         }
     }
@@ -200,6 +204,7 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
         *t += l;
     }
     total.stops_at_waypoints += local.stops_at_waypoints;
+    total.min_jerk_instead += local.min_jerk_instead;
     total.checked += local.checked;
     total.invalid.extend(local.invalid);
 }
@@ -221,8 +226,8 @@ fn random_scenes_plan_valid_paths_and_trajectories() {
     let counts = counts.into_inner().expect("no test thread panicked");
     println!(
         "random scenes: {} scenes, {} plans, {} invalid, unsolved scenes per planner: \
-         rrt {}, rrt-connect {}, rrt-star {}; {} trajectories stop at waypoints; {} \
-         configurations checked independently",
+         rrt {}, rrt-connect {}, rrt-star {}; {} trajectories stop at waypoints, {} min-snap \
+         ones are min-jerk instead; {} configurations checked independently",
         counts.scenes,
         counts.plans,
         counts.invalid.len(),
@@ -230,6 +235,7 @@ fn random_scenes_plan_valid_paths_and_trajectories() {
         counts.unsolved[1],
         counts.unsolved[2],
         counts.stops_at_waypoints,
+        counts.min_jerk_instead,
         counts.checked,
     );
     assert_eq!(counts.scenes as u64, scenes);

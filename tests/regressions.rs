@@ -72,9 +72,10 @@ fn a_dt_beyond_the_duration_still_samples_both_ends() {
 /// Random scene 273 of `tests/random_scenes.rs` (RRT-Connect, min-snap): after three
 /// insertion rounds the min-snap QP over durations 0.15–4.3 s stopped at clarabel's iteration
 /// limit and `Scene::plan` failed with "QP solver failed on joint 0: MaxIterations" although
-/// the path was proven. Smoothing now falls back to stopping at each waypoint.
+/// the path was proven. Smoothing now falls back to min-jerk (and, should that fail too, to
+/// stopping at each waypoint), and says which method it used.
 #[test]
-fn a_stalled_min_snap_qp_falls_back_to_stopping_at_each_waypoint() {
+fn a_stalled_min_snap_qp_falls_back_to_min_jerk() {
     use armviz::collision::{CollisionWorld, balls};
     use armviz::scene::builtin_robot;
     use armviz::traj::{SmoothingOptions, allocate_durations, min_snap, smooth_proven};
@@ -103,7 +104,20 @@ fn a_stalled_min_snap_qp_falls_back_to_stopping_at_each_waypoint() {
         max_rounds: 16,
     };
     let smoothed = smooth_proven(&world, &path, &options).expect("a fallback trajectory");
-    assert!(smoothed.stops_at_waypoints);
+    assert_eq!(smoothed.method, Method::MinJerk);
+    assert!(
+        !smoothed.stops_at_waypoints,
+        "min-jerk needs no stops without obstacles"
+    );
+    let start = smoothed.trajectory.eval(0.0);
+    assert!(
+        start
+            .q
+            .iter()
+            .zip(&path[0])
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
+    assert!(start.qd.iter().chain(&start.qdd).all(|v| v.abs() < 1e-9));
     let end = smoothed.trajectory.eval(smoothed.trajectory.duration());
     let goal = &path[path.len() - 1];
     assert!(end.q.iter().zip(goal).all(|(a, b)| (a - b).abs() < 1e-12));

@@ -4,12 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
 
-use serde_json::json;
 use toml::{Table, Value};
 
-use crate::plan::path_length;
 use crate::robot::{Convention, Robot};
-use crate::scene::{Goal, Planned, Scene};
+use crate::scene::{Goal, Scene};
 use crate::traj::PiecewisePoly;
 
 fn floats<const N: usize>(v: [f64; N]) -> Value {
@@ -212,41 +210,6 @@ pub fn trajectory_csv(trajectory: &PiecewisePoly, dt: f64) -> Result<String, Str
         out.push('\n');
     }
     Ok(out)
-}
-
-/// The plan in the JSON shape of CONTRACT.md (as `armviz plan` writes it, with timings).
-pub fn plan_json(scene: &Scene, planned: &Planned) -> Result<String, String> {
-    let smoothed = &planned.smoothed;
-    let samples = smoothed
-        .trajectory
-        .sample(scene.trajectory.dt)
-        .map_err(|e| format!("trajectory: {e}"))?;
-    let stats = &planned.search.stats;
-    let value = json!({
-        "path": planned.path,
-        "waypoints": smoothed.waypoints,
-        "trajectory": {
-            "method": scene.trajectory.method.name(),
-            "durations": smoothed.trajectory.durations(),
-            "samples": samples,
-            "proven_free": true,
-        },
-        "goal": planned.goal,
-        "shortened": planned.shortened,
-        "stats": {
-            "planner": scene.planner.algorithm.name(),
-            "iterations": stats.iterations,
-            "nodes": stats.nodes,
-            "collision_checks": stats.collision_checks,
-            "edges_proven": stats.edges,
-            "plan_ms": planned.plan_ms,
-            "smooth_ms": planned.smooth_ms,
-            "path_length": path_length(&planned.path),
-            "waypoints_length": path_length(&planned.shortened),
-            "seed": scene.planner.seed,
-        },
-    });
-    serde_json::to_string_pretty(&value).map_err(|e| format!("cannot encode the plan: {e}"))
 }
 
 /// `$XDG_STATE_HOME/armviz/autosave.toml`, else `~/.local/state/armviz/autosave.toml`.

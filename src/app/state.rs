@@ -182,8 +182,10 @@ fn clamp_to_limits(robot: &Robot, mut q: Vec<f64>) -> Vec<f64> {
 /// A finished planning run, with everything the window draws from it computed once (on the
 /// worker thread).
 pub struct PlanView {
-    /// The scene revision the plan was made for.
+    /// The scene revision the plan was made for, and that scene (exports describe it, not
+    /// later edits).
     pub revision: u64,
+    pub scene: Scene,
     pub outcome: Result<Planned, String>,
     /// The search of a failed run, still worth replaying (e.g. an exhausted budget).
     pub failed_search: Option<Box<SearchResult>>,
@@ -230,6 +232,7 @@ impl PlanView {
         };
         Self {
             revision,
+            scene: scene.clone(),
             outcome,
             failed_search,
             geometry,

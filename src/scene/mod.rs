@@ -2,6 +2,7 @@
 
 mod assets;
 mod file;
+mod plan_json;
 mod query;
 mod validate;
 
@@ -9,6 +10,7 @@ use std::fmt;
 use std::path::{Component, Path, PathBuf};
 
 pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
+pub use plan_json::plan_json;
 pub use query::{PlanError, PlanFailure, Planned, SMOOTHING_ROUNDS, Searched};
 pub use validate::{MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES};
 

@@ -80,6 +80,8 @@ pub struct SmoothingOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Smoothed {
     pub trajectory: PiecewisePoly,
+    /// The method that built it: the one asked for, or min-jerk where a min-snap QP stalled.
+    pub method: Method,
     /// The waypoints it passes through (the input plus inserted path points).
     pub waypoints: Vec<Vec<f64>>,
     pub inserted: usize,
@@ -102,17 +104,20 @@ pub fn smooth_proven(
     let mut checks = 0;
     let mut inserted = 0;
     let mut rounds = options.max_rounds;
+    let mut method = options.method;
     for round in 0..=options.max_rounds {
         let durations = allocate_durations(&waypoints, &options.v_max, &options.a_max, 1e-3)?;
-        let built = match options
-            .method
-            .build(&waypoints, &durations, &EndConditions::default())
-        {
+        let built = match method.build(&waypoints, &durations, &EndConditions::default()) {
             Ok(built) => built,
             // The min-snap QP can stall when durations differ widely (its piece weights go
-            // as (h_max / h)^7); the path is proven, so stop at each waypoint instead of
-            // failing the plan.
+            // as (h_max / h)^7). Min-jerk is solved directly and is the nearest smooth
+            // alternative; should it fail too, the proven path is followed stopping at each
+            // waypoint rather than failing the plan.
             Err(TrajError::Solver { .. } | TrajError::Numerical(_)) => {
+                if method == Method::MinSnap {
+                    method = Method::MinJerk;
+                    continue;
+                }
                 rounds = round;
                 break;
             }
@@ -124,6 +129,7 @@ pub fn smooth_proven(
         let Some((piece, _, _)) = proof.blocked else {
             return Ok(Smoothed {
                 trajectory,
+                method,
                 waypoints,
                 inserted,
                 rounds: round,
@@ -160,6 +166,7 @@ pub fn smooth_proven(
     }
     Ok(Smoothed {
         trajectory,
+        method: Method::MinJerk,
         waypoints,
         inserted,
         rounds,

@@ -7,6 +7,7 @@ use egui::{RichText, TextEdit, Ui};
 
 use super::{ERROR_COLOR, WARN_COLOR};
 use crate::app::{ArmvizApp, files, viewport};
+use crate::scene::plan_json;
 
 pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::RenderState>) {
     ui.horizontal(|ui| {
@@ -130,13 +131,13 @@ fn export_csv(app: &mut ArmvizApp) {
 
 fn export_json(app: &mut ArmvizApp) {
     let result = export_path(app, "json").and_then(|path| {
-        let planned = app
+        let view = app
             .model
             .plan
             .as_ref()
-            .and_then(|p| p.planned())
             .ok_or("plan first: there is no plan")?;
-        let json = files::plan_json(&app.model.scene, planned)?;
+        let planned = view.planned().ok_or("plan first: the last plan failed")?;
+        let json = plan_json(&view.scene, planned, true).map_err(|e| format!("trajectory: {e}"))?;
         files::write_atomically(&path, (json + "\n").as_bytes())?;
         Ok(format!("wrote {}", path.display()))
     });
