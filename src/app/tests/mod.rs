@@ -290,3 +290,41 @@ fn saved_toml_reads_back_for_every_goal_kind() {
     let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
     assert_eq!(back, scene, "{text}");
 }
+
+#[test]
+fn the_json_export_describes_the_plan_as_planned() {
+    let dir = temp_dir("export-json");
+    let path = dir.join("planned.toml");
+    let mut h = harness(seed());
+    plan_and_pause(&mut h);
+    let planned_start = h.state().model.scene.start.clone();
+    // Edits after planning do not leak into the export of that plan.
+    h.state_mut().model.edit(|s| {
+        s.start[0] += 0.3;
+        s.planner.seed = 99;
+    });
+    h.get_by_label("Path")
+        .set_text_value_accesskit(&path.display().to_string());
+    h.get_by_label("Export JSON").click();
+    h.run();
+    let text = std::fs::read_to_string(dir.join("planned.json")).unwrap_or_else(|e| {
+        panic!(
+            "no export ({e}); status: {:?}",
+            h.state().status.as_ref().map(|s| &s.text)
+        )
+    });
+    let json: serde_json::Value = serde_json::from_str(&text).expect("the export is JSON");
+    let numbers = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .expect("an array")
+            .iter()
+            .map(|x| x.as_f64().expect("a number"))
+            .collect()
+    };
+    let first_sample = &json["trajectory"]["samples"][0];
+    assert_eq!(numbers(&first_sample["q"]), planned_start);
+    assert_eq!(json["stats"]["seed"], seed().planner.seed);
+    assert_eq!(json["trajectory"]["method"], "min-jerk");
+    assert_eq!(json["trajectory"]["smoothing"]["stops_at_waypoints"], false);
+    std::fs::remove_dir_all(&dir).ok();
+}
