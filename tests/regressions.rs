@@ -1,5 +1,7 @@
 //! Regressions: inputs that once crashed or exhausted memory, one test each.
 
+mod common;
+
 use armviz::traj::{EndConditions, MAX_SAMPLES, Method, TrajError};
 
 /// A 10 KB `armviz traj` request of 1000 joints at dt = 2 µs asked for 5·10^5 samples of 1000
@@ -196,31 +198,12 @@ fn scene_273_path() -> Vec<Vec<f64>> {
 
 /// Runs the binary with `stdin`; returns the exit code and stderr.
 fn armviz(args: &[&str], stdin: &str) -> (Option<i32>, String) {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armviz"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary runs");
-    let _ = child
-        .stdin
-        .take()
-        .expect("piped")
-        .write_all(stdin.as_bytes());
-    let out = child.wait_with_output().expect("the binary finishes");
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let out = common::binary::armviz(args, stdin);
+    (out.status.code(), common::binary::stderr(&out))
 }
 
 fn scratch_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("armviz-regressions-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join(name);
+    let path = common::binary::scratch("regressions").join(name);
     std::fs::write(&path, text).expect("scratch file");
     path.to_str().expect("utf-8").to_string()
 }

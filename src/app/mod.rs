@@ -196,10 +196,14 @@ impl ArmvizApp {
 
     /// Plans a copy of the scene on a worker thread.
     fn plan(&mut self) {
+        self.request_plan(false);
+    }
+
+    fn request_plan(&mut self, live: bool) {
         let job = Job {
             scene: self.model.scene.clone(),
             revision: self.model.revision,
-            live: false,
+            live,
         };
         if let Err(e) = self.worker.request(job) {
             self.error(e);
@@ -213,16 +217,8 @@ impl ArmvizApp {
             .live
             .last_ms
             .is_none_or(|ms| ms <= planner::LIVE_BUDGET_MS);
-        if !self.live.enabled || !(released || fits) {
-            return;
-        }
-        let job = Job {
-            scene: self.model.scene.clone(),
-            revision: self.model.revision,
-            live: true,
-        };
-        if let Err(e) = self.worker.request(job) {
-            self.error(e);
+        if self.live.enabled && (released || fits) {
+            self.request_plan(true);
         }
     }
 

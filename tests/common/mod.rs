@@ -7,6 +7,8 @@
 
 #![allow(dead_code)]
 
+pub mod binary;
+
 use armviz::collision::Ball;
 use armviz::robot::{Axis, Convention, Robot};
 use armviz::traj::PiecewisePoly;

@@ -6,8 +6,9 @@ use std::path::PathBuf;
 use egui::{RichText, TextEdit, Ui};
 
 use super::{ERROR_COLOR, WARN_COLOR};
+use crate::app::state::PlanView;
 use crate::app::{ArmvizApp, files, viewport};
-use crate::scene::plan_json;
+use crate::scene::{Planned, plan_json};
 
 pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::RenderState>) {
     ui.horizontal(|ui| {
@@ -113,14 +114,20 @@ pub fn save(app: &mut ArmvizApp) -> bool {
     report(app, result)
 }
 
+/// The last plan and its result, or why there is none to export.
+fn last_plan(app: &ArmvizApp) -> Result<(&PlanView, &Planned), String> {
+    let view = app
+        .model
+        .plan
+        .as_ref()
+        .ok_or("plan first: there is no plan")?;
+    let planned = view.planned().ok_or("plan first: the last plan failed")?;
+    Ok((view, planned))
+}
+
 fn export_csv(app: &mut ArmvizApp) {
     let result = export_path(app, "csv").and_then(|path| {
-        let planned = app
-            .model
-            .plan
-            .as_ref()
-            .and_then(|p| p.planned())
-            .ok_or("plan first: there is no trajectory")?;
+        let (_, planned) = last_plan(app)?;
         let csv =
             files::trajectory_csv(&planned.smoothed.trajectory, app.model.scene.trajectory.dt)?;
         files::write_atomically(&path, csv.as_bytes())?;
@@ -131,12 +138,7 @@ fn export_csv(app: &mut ArmvizApp) {
 
 fn export_json(app: &mut ArmvizApp) {
     let result = export_path(app, "json").and_then(|path| {
-        let view = app
-            .model
-            .plan
-            .as_ref()
-            .ok_or("plan first: there is no plan")?;
-        let planned = view.planned().ok_or("plan first: the last plan failed")?;
+        let (view, planned) = last_plan(app)?;
         let json = plan_json(&view.scene, planned, true).map_err(|e| format!("trajectory: {e}"))?;
         files::write_atomically(&path, (json + "\n").as_bytes())?;
         Ok(format!("wrote {}", path.display()))

@@ -12,7 +12,7 @@ pub mod trajectory;
 
 use std::ops::RangeInclusive;
 
-use egui::{Color32, DragValue, Response, Ui};
+use egui::{Color32, ComboBox, DragValue, Response, Ui};
 
 pub const ERROR_COLOR: Color32 = Color32::from_rgb(235, 90, 80);
 pub const OK_COLOR: Color32 = Color32::from_rgb(110, 200, 130);
@@ -41,6 +41,30 @@ pub fn drag_row(
     }
     let v = v.clamp(*range.start(), *range.end());
     (v != value).then_some(v)
+}
+
+/// A labelled grid row holding a combo box of `options`; returns the choice when the user
+/// changed it.
+pub fn choice_row<T: Copy + PartialEq>(
+    ui: &mut Ui,
+    label: &str,
+    current: T,
+    options: &[T],
+    name: impl Fn(T) -> &'static str,
+) -> Option<T> {
+    let label_id = ui.label(label).id;
+    let mut choice = current;
+    ComboBox::from_id_salt(label)
+        .selected_text(name(choice))
+        .show_ui(ui, |ui| {
+            for &option in options {
+                ui.selectable_value(&mut choice, option, name(option));
+            }
+        })
+        .response
+        .labelled_by(label_id);
+    ui.end_row();
+    (choice != current).then_some(choice)
 }
 
 /// A button named for assistive technology (and kittest) when its text is only a symbol.

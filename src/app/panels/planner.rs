@@ -2,9 +2,9 @@
 
 use std::time::Duration;
 
-use egui::{ComboBox, Grid, Ui};
+use egui::{Grid, Ui};
 
-use super::{ERROR_COLOR, OK_COLOR, WARN_COLOR, drag_row};
+use super::{ERROR_COLOR, OK_COLOR, WARN_COLOR, choice_row, drag_row};
 use crate::app::state::Model;
 use crate::plan::{Algorithm, MAX_ITERATIONS, path_length};
 
@@ -32,19 +32,13 @@ pub fn show(
     let mut action = None;
     let p = model.scene.planner.clone();
     Grid::new("planner").num_columns(2).show(ui, |ui| {
-        let label = ui.label("Algorithm");
-        let mut algorithm = p.algorithm;
-        ComboBox::from_id_salt("algorithm")
-            .selected_text(algorithm.name())
-            .show_ui(ui, |ui| {
-                for a in Algorithm::ALL {
-                    ui.selectable_value(&mut algorithm, a, a.name());
-                }
-            })
-            .response
-            .labelled_by(label.id);
-        ui.end_row();
-        if algorithm != p.algorithm {
+        if let Some(algorithm) = choice_row(
+            ui,
+            "Algorithm",
+            p.algorithm,
+            &Algorithm::ALL,
+            Algorithm::name,
+        ) {
             model.edit(|s| s.planner.algorithm = algorithm);
         }
         if let Some(v) = drag_row(ui, "Step (°)", p.step.to_degrees(), 0.01..=20.0, |d| {

@@ -1,8 +1,8 @@
 //! Trajectory settings: the smoothing method, the joint limits and the control period.
 
-use egui::{ComboBox, Grid, Ui};
+use egui::{Grid, Ui};
 
-use super::drag_row;
+use super::{choice_row, drag_row};
 use crate::app::state::Model;
 use crate::scene::MIN_DT;
 use crate::traj::Method;
@@ -10,19 +10,7 @@ use crate::traj::Method;
 pub fn show(ui: &mut Ui, model: &mut Model) {
     let t = model.scene.trajectory.clone();
     Grid::new("trajectory").num_columns(2).show(ui, |ui| {
-        let label = ui.label("Method");
-        let mut method = t.method;
-        ComboBox::from_id_salt("method")
-            .selected_text(method.name())
-            .show_ui(ui, |ui| {
-                for m in Method::ALL {
-                    ui.selectable_value(&mut method, m, m.name());
-                }
-            })
-            .response
-            .labelled_by(label.id);
-        ui.end_row();
-        if method != t.method {
+        if let Some(method) = choice_row(ui, "Method", t.method, &Method::ALL, Method::name) {
             model.edit(|s| s.trajectory.method = method);
         }
         if let Some(v) = drag_row(ui, "v max (rad/s)", t.v_max, 0.01..=20.0, |d| d.speed(0.01)) {
