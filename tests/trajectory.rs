@@ -16,7 +16,7 @@ fn options(method: Method) -> SmoothingOptions {
         method,
         v_max: vec![1.0; 6],
         a_max: vec![2.0; 6],
-        max_rounds: 16,
+        max_rounds: armviz::scene::SMOOTHING_ROUNDS,
     }
 }
 

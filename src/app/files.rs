@@ -7,8 +7,7 @@ use std::time::SystemTime;
 use toml::{Table, Value};
 
 use crate::robot::{Convention, Robot};
-use crate::scene::{Goal, Scene};
-use crate::traj::PiecewisePoly;
+use crate::scene::{Goal, Planned, Scene};
 
 fn floats<const N: usize>(v: [f64; N]) -> Value {
     Value::Array(v.iter().map(|&x| Value::Float(x)).collect())
@@ -190,10 +189,12 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
     std::fs::rename(&tmp, path).map_err(fail)
 }
 
-/// The trajectory sampled every `dt`: `t, q1..qn, qd1..qdn, qdd1..qddn`.
-pub fn trajectory_csv(trajectory: &PiecewisePoly, dt: f64) -> Result<String, String> {
+/// The plan's trajectory sampled every `dt`, its ends exact as in the plan JSON:
+/// `t, q1..qn, qd1..qdn, qdd1..qddn`.
+pub fn trajectory_csv(planned: &Planned, dt: f64) -> Result<String, String> {
+    let trajectory = &planned.smoothed.trajectory;
     let samples = trajectory
-        .sample(dt)
+        .sample_pinned(dt, &planned.path[0], &planned.goal)
         .map_err(|e| format!("trajectory: {e}"))?;
     let n = trajectory.dof();
     let mut header = vec!["t".to_string()];

@@ -111,15 +111,6 @@ pub struct ArmvizApp {
 }
 
 impl ArmvizApp {
-    /// The app on `scene` (opened from `path`, if any), with autosave in its default place.
-    pub fn new(cc: &eframe::CreationContext, scene: Scene, path: Option<PathBuf>) -> Self {
-        let startup = Startup {
-            autosave: files::default_autosave_path(),
-            plan_now: false,
-        };
-        Self::with_startup(cc, scene, path, startup)
-    }
-
     fn with_startup(
         cc: &eframe::CreationContext,
         scene: Scene,
@@ -271,6 +262,14 @@ impl ArmvizApp {
         if let Err(e) = result {
             self.error(format!("autosave failed: {e}"));
         }
+    }
+
+    /// Puts another scene in the window (open, recover): a plan still running is for the old
+    /// one, and so is the replay.
+    fn replace_scene(&mut self, scene: Scene, path: Option<PathBuf>, dirty: bool) {
+        self.worker.cancel();
+        self.model.replace(scene, path, dirty);
+        self.replay = Default::default();
     }
 
     /// Removes the autosave: the session ended cleanly or the user discarded it.

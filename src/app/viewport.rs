@@ -232,11 +232,7 @@ impl Viewport {
             .iter()
             .enumerate()
             .filter_map(|(k, ball)| {
-                let c = Vec3::new(
-                    ball.center[0] as f32,
-                    ball.center[1] as f32,
-                    ball.center[2] as f32,
-                );
+                let c = center(model, k)?;
                 ray_sphere(origin, dir, c, ball.radius as f32).map(|t| (k, t))
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))

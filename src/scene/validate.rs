@@ -85,6 +85,7 @@ impl Source<'_> {
     ) -> Result<[f64; N], SceneError> {
         let v = *value.get_ref();
         if let Some(bad) = v.iter().find(|x| !x.is_finite() || x.abs() > MAX_LENGTH) {
+            let bad = shown(*bad);
             return Err(self.at(value, key, format!("{bad} is not a finite number in range")));
         }
         Ok(v)
@@ -204,7 +205,7 @@ fn build_robot(
             return Err(src.at(
                 &c.to,
                 &key("to"),
-                format!("`from` ({from}) must be < `to` ({to})"),
+                format!("`from` ({}) must be < `to` ({})", shown(from), shown(to)),
             ));
         }
         bodies.push(LinkCylinder {

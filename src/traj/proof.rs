@@ -107,17 +107,21 @@ pub fn smooth_proven(
     let mut method = options.method;
     for round in 0..=options.max_rounds {
         let durations = allocate_durations(&waypoints, &options.v_max, &options.a_max, 1e-3)?;
-        let built = match method.build(&waypoints, &durations, &EndConditions::default()) {
+        let ends = EndConditions::default();
+        let stalled =
+            |e: &TrajError| matches!(e, TrajError::Solver { .. } | TrajError::Numerical(_));
+        let mut built = method.build(&waypoints, &durations, &ends);
+        // The min-snap QP can stall when durations differ widely (its piece weights go as
+        // (h_max / h)^7). Min-jerk is solved directly and is the nearest smooth alternative;
+        // should it fail too, the proven path is followed stopping at each waypoint rather
+        // than failing the plan.
+        if method == Method::MinSnap && built.as_ref().is_err_and(stalled) {
+            method = Method::MinJerk;
+            built = method.build(&waypoints, &durations, &ends);
+        }
+        let built = match built {
             Ok(built) => built,
-            // The min-snap QP can stall when durations differ widely (its piece weights go
-            // as (h_max / h)^7). Min-jerk is solved directly and is the nearest smooth
-            // alternative; should it fail too, the proven path is followed stopping at each
-            // waypoint rather than failing the plan.
-            Err(TrajError::Solver { .. } | TrajError::Numerical(_)) => {
-                if method == Method::MinSnap {
-                    method = Method::MinJerk;
-                    continue;
-                }
+            Err(e) if stalled(&e) => {
                 rounds = round;
                 break;
             }

@@ -18,7 +18,7 @@ pub fn show(ctx: &egui::Context, app: &mut ArmvizApp) {
                     match files::open_scene(&path) {
                         Ok(scene) => {
                             let original = app.model.path.clone();
-                            app.model.replace(scene, original, true);
+                            app.replace_scene(scene, original, true);
                             app.info("recovered the autosave; save to keep it");
                         }
                         Err(e) => app.error(format!("cannot recover: {e}")),

@@ -94,10 +94,7 @@ pub fn open(app: &mut ArmvizApp) -> bool {
     let result = scene_path(app).and_then(|path| {
         let scene = files::open_scene(&path)?;
         let name = scene.name.clone();
-        app.worker.cancel();
-        app.model
-            .replace(scene, path.exists().then_some(path.clone()), false);
-        app.replay = Default::default();
+        app.replace_scene(scene, path.exists().then_some(path.clone()), false);
         Ok(format!("opened {} (scene `{name}`)", path.display()))
     });
     report(app, result)
@@ -127,9 +124,9 @@ fn last_plan(app: &ArmvizApp) -> Result<(&PlanView, &Planned), String> {
 
 fn export_csv(app: &mut ArmvizApp) {
     let result = export_path(app, "csv").and_then(|path| {
-        let (_, planned) = last_plan(app)?;
-        let csv =
-            files::trajectory_csv(&planned.smoothed.trajectory, app.model.scene.trajectory.dt)?;
+        let (view, planned) = last_plan(app)?;
+        // Like the JSON, the CSV describes the scene as planned.
+        let csv = files::trajectory_csv(planned, view.scene.trajectory.dt)?;
         files::write_atomically(&path, csv.as_bytes())?;
         Ok(format!("wrote {}", path.display()))
     });

@@ -297,10 +297,11 @@ fn the_json_export_describes_the_plan_as_planned() {
     let path = dir.join("planned.toml");
     let mut h = harness(seed());
     plan_and_pause(&mut h);
-    let planned_start = h.state().model.scene.start.clone();
+    let planned = h.state().model.scene.clone();
     // Edits after planning do not leak into the export of that plan.
     h.state_mut().model.edit(|s| {
-        s.start[0] += 0.3;
+        s.trajectory.dt *= 2.0;
+        s.planner.algorithm = crate::plan::Algorithm::RrtStar;
         s.planner.seed = 99;
     });
     h.get_by_label("Path")
@@ -321,9 +322,11 @@ fn the_json_export_describes_the_plan_as_planned() {
             .map(|x| x.as_f64().expect("a number"))
             .collect()
     };
-    let first_sample = &json["trajectory"]["samples"][0];
-    assert_eq!(numbers(&first_sample["q"]), planned_start);
-    assert_eq!(json["stats"]["seed"], seed().planner.seed);
+    let samples = &json["trajectory"]["samples"];
+    assert_eq!(numbers(&samples[0]["q"]), planned.start);
+    assert_eq!(samples[1]["t"].as_f64(), Some(planned.trajectory.dt));
+    assert_eq!(json["stats"]["seed"], planned.planner.seed);
+    assert_eq!(json["stats"]["planner"], planned.planner.algorithm.name());
     assert_eq!(json["trajectory"]["method"], "min-jerk");
     assert_eq!(json["trajectory"]["smoothing"]["stops_at_waypoints"], false);
     std::fs::remove_dir_all(&dir).ok();

@@ -8,7 +8,6 @@
 //! stays.
 
 use std::ops::RangeInclusive;
-use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
@@ -445,16 +444,11 @@ fn edit_at_random(seed: u64) {
         "sequence {seed:#x}: {accepted} robot edits accepted, {rejected} rejected"
     );
 
-    // A plan still running is cancelled, and the worker answers.
+    // A plan still running is cancelled (the worker drops its result at once).
     editor.press(&mut h, "Cancel");
-    let began = Instant::now();
-    while h.state().worker.busy().is_some() {
-        assert!(
-            began.elapsed() < Duration::from_secs(60),
-            "sequence {seed:#x}: the worker does not stop"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
+    assert!(
+        h.state().worker.busy().is_none(),
+        "sequence {seed:#x}: still planning"
+    );
     assert_sound(&h, &format!("sequence {seed:#x}, after the last edit"));
 }
