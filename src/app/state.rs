@@ -202,7 +202,8 @@ pub struct PlanView {
 
 impl PlanView {
     /// Plans `scene` (blocking) and derives what the window needs.
-    pub fn compute(scene: &Scene, revision: u64, live: bool) -> Self {
+    pub fn compute(planned_scene: Scene, revision: u64, live: bool) -> Self {
+        let scene = &planned_scene;
         let began = Instant::now();
         let result = scene.plan();
         let (outcome, failed_search) = match result {
@@ -232,7 +233,7 @@ impl PlanView {
         };
         Self {
             revision,
-            scene: scene.clone(),
+            scene: planned_scene,
             outcome,
             failed_search,
             geometry,

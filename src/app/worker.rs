@@ -104,7 +104,7 @@ impl Worker {
         let spawned = std::thread::Builder::new()
             .name("armviz planner".into())
             .spawn(move || {
-                let view = PlanView::compute(&job.scene, job.revision, job.live);
+                let view = PlanView::compute(job.scene, job.revision, job.live);
                 // The window may have closed meanwhile; then nobody wants the result.
                 if tx.send((id, view)).is_ok() {
                     ctx.request_repaint();
