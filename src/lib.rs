@@ -6,19 +6,7 @@
 //! smoothing), [`scene`] (TOML files, validation, built-in assets), [`render`] (wgpu),
 //! [`app`] (the eframe window) and [`cli`] (the commands of CONTRACT.md).
 //!
-//! ```
-//! use armviz::scene::builtin_scene;
-//!
-//! let scene = builtin_scene("seed").expect("built in");
-//! // At q = 0 the elbow frame sits 0.4318 m out along x, at the shoulder's height.
-//! let frames = scene.robot.fk(&[0.0; 6]);
-//! let elbow = frames[2].translation.vector;
-//! assert!((elbow.x - 0.4318).abs() < 1e-12 && (elbow.z - 0.62).abs() < 1e-12);
-//! // Plan, shorten and smooth: the path ends at the goal and the trajectory is proven free.
-//! let planned = scene.plan().expect("the seed scene is solvable");
-//! assert_eq!(planned.path.last(), Some(&planned.goal));
-//! assert!(!planned.smoothed.stops_at_waypoints);
-//! ```
+//! The README's section "As a library" shows a plan from scene to proven trajectory.
 
 pub mod app;
 pub mod cli;
@@ -28,3 +16,8 @@ pub mod render;
 pub mod robot;
 pub mod scene;
 pub mod traj;
+
+/// The README's Rust examples, compiled and run as doctests so they stay true.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -2,12 +2,10 @@
 
 mod common;
 
-use std::process::Output;
+use common::binary::{Run, armviz, scratch};
 
-use common::binary::{armviz, scratch, stderr};
-
-fn stdout_lines(out: &Output) -> Vec<serde_json::Value> {
-    String::from_utf8_lossy(&out.stdout)
+fn stdout_lines(out: &Run) -> Vec<serde_json::Value> {
+    out.stdout
         .lines()
         .map(|l| serde_json::from_str(l).expect("each output line is JSON"))
         .collect()
@@ -19,7 +17,7 @@ fn fk_answers_each_line_in_order() {
         &["fk"],
         "{\"q\":[0,0,0,0,0,0]}\n\n{\"q\":[0.5,0,0,0,0,0]}\n",
     );
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.success(), "{}", out.stderr);
     let lines = stdout_lines(&out);
     assert_eq!(lines.len(), 2);
     let frames = lines[0]["frames"].as_array().expect("frames");
@@ -46,21 +44,22 @@ fn fk_answers_each_line_in_order() {
 #[test]
 fn a_bad_line_exits_2_naming_its_line_number() {
     let out = armviz(&["fk"], "{\"q\":[0,0,0,0,0,0]}\n{\"q\":[0,0,0]}\n");
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.code, Some(2));
     assert!(
-        stderr(&out).contains("stdin:2: q has 3 values, the robot has 6 joints"),
+        out.stderr
+            .contains("stdin:2: q has 3 values, the robot has 6 joints"),
         "{}",
-        stderr(&out)
+        out.stderr
     );
     let out = armviz(&["check"], "not json\n");
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("stdin:1:"), "{}", stderr(&out));
+    assert_eq!(out.code, Some(2));
+    assert!(out.stderr.contains("stdin:1:"), "{}", out.stderr);
     let out = armviz(&["fk"], "{\"q\":[0,0,0,0,0,0], \"extra\": 1}\n");
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.code, Some(2));
     assert!(
-        stderr(&out).contains("unknown field `extra`"),
+        out.stderr.contains("unknown field `extra`"),
         "{}",
-        stderr(&out)
+        out.stderr
     );
 }
 
@@ -68,7 +67,7 @@ fn a_bad_line_exits_2_naming_its_line_number() {
 fn check_reports_distance_and_the_closest_pair() {
     let line = "{\"q\":[0,0,0,0,0,0],\"obstacles\":[{\"center\":[0.2,0.14909,0.774],\"radius\":0.05},{\"center\":[3,3,3],\"radius\":0.1}]}\n";
     let out = armviz(&["check"], line);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.success(), "{}", out.stderr);
     let answer = &stdout_lines(&out)[0];
     assert!((answer["min_distance"].as_f64().unwrap() - 0.004).abs() < 1e-9);
     assert_eq!(answer["collides"], true);
@@ -107,7 +106,7 @@ fn ik_round_trips_fk_and_reports_unreachable_poses() {
         frame[10]
     );
     let out = armviz(&["ik"], &request);
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.success(), "{}", out.stderr);
     let first: Vec<f64> = stdout_lines(&out)[0]["solutions"][0]
         .as_array()
         .unwrap()
@@ -121,25 +120,25 @@ fn ik_round_trips_fk_and_reports_unreachable_poses() {
         &["ik"],
         "{\"position\":[5,0,0],\"rotation\":[[1,0,0],[0,1,0],[0,0,1]]}\n",
     );
-    assert_eq!(far.status.code(), Some(1));
+    assert_eq!(far.code, Some(1));
     assert_eq!(
         stdout_lines(&far)[0]["solutions"].as_array().map(Vec::len),
         Some(0)
     );
     assert!(
-        stderr(&far).contains("stdin:1: pose unreachable"),
+        far.stderr.contains("stdin:1: pose unreachable"),
         "{}",
-        stderr(&far)
+        far.stderr
     );
     let bad = armviz(
         &["ik"],
         "{\"position\":[0.5,0,0.5],\"rotation\":[[2,0,0],[0,1,0],[0,0,1]]}\n",
     );
-    assert_eq!(bad.status.code(), Some(2));
+    assert_eq!(bad.code, Some(2));
     assert!(
-        stderr(&bad).contains("not a rotation matrix"),
+        bad.stderr.contains("not a rotation matrix"),
         "{}",
-        stderr(&bad)
+        bad.stderr
     );
 }
 
@@ -154,7 +153,7 @@ fn scene_error(name: &str, scene: &str, robot: Option<&str>) -> (Option<i32>, St
     let path = dir.join("scene.toml");
     std::fs::write(&path, scene).unwrap();
     let out = armviz(&["fk", "--scene", path.to_str().unwrap()], "");
-    (out.status.code(), stderr(&out))
+    (out.code, out.stderr)
 }
 
 fn expect_scene_error(name: &str, scene: &str, robot: Option<&str>, line: usize, needle: &str) {
@@ -335,11 +334,11 @@ fn every_kind_of_bad_scene_input_is_one_line_naming_file_line_and_key() {
 #[test]
 fn a_missing_scene_file_is_named() {
     let out = armviz(&["fk", "--scene", "/nonexistent/scene.toml"], "");
-    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(out.code, Some(2));
     assert!(
-        stderr(&out).contains("/nonexistent/scene.toml: cannot read"),
+        out.stderr.contains("/nonexistent/scene.toml: cannot read"),
         "{}",
-        stderr(&out)
+        out.stderr
     );
 }
 
@@ -359,8 +358,8 @@ fn bad_arguments_are_one_line_with_the_usage() {
         (&["snapshot", "seed"][..], "--out <OUT>", "armviz snapshot"),
     ] {
         let out = armviz(args, "");
-        let text = stderr(&out);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {text}");
+        let text = &out.stderr;
+        assert_eq!(out.code, Some(2), "{args:?}: {text}");
         assert_eq!(text.lines().count(), 1, "{args:?}: {text}");
         assert!(
             text.contains(reason) && text.contains(&format!("(usage: {usage}")),
@@ -369,6 +368,6 @@ fn bad_arguments_are_one_line_with_the_usage() {
     }
     // Help is not an error: it prints in full and exits 0.
     let help = armviz(&["--help"], "");
-    assert_eq!(help.status.code(), Some(0));
-    assert!(String::from_utf8_lossy(&help.stdout).lines().count() > 5);
+    assert_eq!(help.code, Some(0));
+    assert!(help.stdout.lines().count() > 5);
 }

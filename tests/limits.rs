@@ -4,100 +4,21 @@
 //! dt >= 1 µs and at most 10^6 samples per trajectory (fewer for more than 6 joints: at most
 //! 6·10^6 joint values).
 //!
-//! Each run has a wall-clock deadline (the child is killed and the test fails past it) and,
-//! through `sh -c ulimit -v`, a 4 GiB address-space cap, so that a runaway allocation aborts
-//! the child instead of the machine.
+//! Each run has a wall-clock deadline and a 4 GiB address-space cap (`common::binary`).
+
+mod common;
 
 use std::fmt::Write as _;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
+use std::time::Duration;
 
-/// Address-space cap of every child, KiB.
-const MEMORY_KIB: u64 = 4 << 20;
-
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-    elapsed: Duration,
-}
-
-/// Runs the binary under the memory cap with `stdin`, killing it after `deadline`.
-fn armviz_env(args: &[&str], stdin: &str, deadline: Duration, env: &[(&str, &str)]) -> Run {
-    let script = format!("ulimit -v {MEMORY_KIB} && exec \"$0\" \"$@\"");
-    let mut command = Command::new("sh");
-    command
-        .arg("-c")
-        .arg(script)
-        .arg(env!("CARGO_BIN_EXE_armviz"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    for (k, v) in env {
-        command.env(k, v);
-    }
-    let began = Instant::now();
-    let mut child = command.spawn().expect("the binary runs");
-    let mut input = child.stdin.take().expect("stdin is piped");
-    let stdin = stdin.to_string();
-    let writer = std::thread::spawn(move || {
-        // The child may stop reading early (a bad line): a broken pipe is fine.
-        let _ = input.write_all(stdin.as_bytes());
-    });
-    let mut out = child.stdout.take().expect("stdout is piped");
-    let mut err = child.stderr.take().expect("stderr is piped");
-    let reader = std::thread::spawn(move || {
-        let mut s = Vec::new();
-        std::io::Read::read_to_end(&mut out, &mut s).ok();
-        s
-    });
-    let err_reader = std::thread::spawn(move || {
-        let mut s = Vec::new();
-        std::io::Read::read_to_end(&mut err, &mut s).ok();
-        s
-    });
-    let status = loop {
-        if let Some(status) = child.try_wait().expect("wait works") {
-            break status;
-        }
-        if began.elapsed() > deadline {
-            child.kill().ok();
-            child.wait().ok();
-            panic!("armviz {args:?} still running after {deadline:?}: a hang");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    let elapsed = began.elapsed();
-    writer.join().expect("stdin writer");
-    Run {
-        code: status.code(),
-        stdout: String::from_utf8_lossy(&reader.join().expect("stdout reader")).into_owned(),
-        stderr: String::from_utf8_lossy(&err_reader.join().expect("stderr reader")).into_owned(),
-        elapsed,
-    }
-}
+use common::binary::{MEMORY_KIB, Run, armviz_with, scratch, write};
 
 fn armviz(args: &[&str], stdin: &str, deadline: Duration) -> Run {
-    armviz_env(args, stdin, deadline, &[])
+    armviz_with(args, stdin, deadline, &[])
 }
 
 const SHORT: Duration = Duration::from_secs(60);
-
-/// A scratch folder unique to one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armviz-limits-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let path = dir.join(name);
-    std::fs::write(&path, text).expect("scratch file");
-    path.to_str().expect("utf-8 path").to_string()
-}
 
 /// Exit 2 with one stderr line containing every needle.
 fn expect_input_error(run: &Run, needles: &[&str]) {
@@ -405,7 +326,7 @@ fn the_same_scene_and_seed_give_byte_identical_plans() {
             let args = ["plan", target, "--planner", planner, "--seed", "7"];
             let runs: Vec<Run> = ["1", "2", "2"]
                 .iter()
-                .map(|threads| armviz_env(&args, "", SHORT, &[("RAYON_NUM_THREADS", threads)]))
+                .map(|threads| armviz_with(&args, "", SHORT, &[("RAYON_NUM_THREADS", threads)]))
                 .collect();
             for run in &runs {
                 assert_eq!(run.code, Some(0), "{planner} on {target}: {}", run.stderr);

@@ -199,7 +199,7 @@ fn scene_273_path() -> Vec<Vec<f64>> {
 /// Runs the binary with `stdin`; returns the exit code and stderr.
 fn armviz(args: &[&str], stdin: &str) -> (Option<i32>, String) {
     let out = common::binary::armviz(args, stdin);
-    (out.status.code(), common::binary::stderr(&out))
+    (out.code, out.stderr)
 }
 
 fn scratch_file(name: &str, text: &str) -> String {

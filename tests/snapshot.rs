@@ -6,11 +6,14 @@
 //! MSAA may round differently across Mesa versions). `ARMVIZ_UPDATE_SNAPSHOTS=1` rewrites the
 //! references; a failure writes `<name>.new.png` and `<name>.diff.png` beside them.
 
+mod common;
+
 use std::path::PathBuf;
 
 use armviz::render::scene_view::{SceneView, TreeGeometry, TreeStep, build_frame, default_camera};
 use armviz::render::{Frame, Headless, diff_images};
 use armviz::scene::{Scene, builtin_scene};
+use common::binary;
 use image::RgbaImage;
 
 const WIDTH: u32 = 320;
@@ -210,20 +213,15 @@ fn the_tree_frame_has_one_segment_per_non_root_node() {
 
 #[test]
 fn armviz_snapshot_renders_every_shipped_scene() {
-    let dir = std::env::temp_dir().join(format!("armviz-snapshots-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = binary::scratch("snapshots");
     for (name, _) in armviz::scene::BUILTIN_SCENES {
         let out = dir.join(format!("{name}.png"));
-        let status = std::process::Command::new(env!("CARGO_BIN_EXE_armviz"))
-            .args(["snapshot", name, "--plan", "--size", "200x150", "--out"])
-            .arg(&out)
-            .output()
-            .expect("runs");
-        assert!(
-            status.status.success(),
-            "{name}: {}",
-            String::from_utf8_lossy(&status.stderr)
-        );
+        let out_arg = out.to_str().expect("utf-8 path");
+        let args = [
+            "snapshot", name, "--plan", "--size", "200x150", "--out", out_arg,
+        ];
+        let run = binary::armviz(&args, "");
+        assert!(run.success(), "{name}: {}", run.stderr);
         let image = image::open(&out).expect("a PNG").to_rgba8();
         assert_eq!(image.dimensions(), (200, 150));
         // The arm, balls and grid cover a good part of the picture: not just background.
@@ -231,11 +229,18 @@ fn armviz_snapshot_renders_every_shipped_scene() {
         let drawn = image.pixels().filter(|p| *p != background).count();
         assert!(drawn > 200 * 150 / 10, "{name}: only {drawn} pixels drawn");
     }
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_armviz"))
-        .args(["snapshot", "seed", "--size", "0x10", "--out"])
-        .arg(dir.join("bad.png"))
-        .output()
-        .expect("runs");
-    assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("invalid image size 0x10"));
+    let bad_out = dir.join("bad.png");
+    let bad = binary::armviz(
+        &[
+            "snapshot",
+            "seed",
+            "--size",
+            "0x10",
+            "--out",
+            bad_out.to_str().unwrap(),
+        ],
+        "",
+    );
+    assert_eq!(bad.code, Some(2));
+    assert!(bad.stderr.contains("invalid image size 0x10"));
 }

@@ -1,8 +1,7 @@
 //! Smoothing that stays proven: the waypoint-insertion loop on a scene built to make the
 //! smoothed curve collide; plan trajectories at rest at their ends; `armviz traj` inputs.
 
-use std::io::Write;
-use std::process::{Command, Stdio};
+mod common;
 
 use armviz::collision::{Ball, CollisionWorld, balls};
 use armviz::scene::{BUILTIN_SCENES, builtin_robot, builtin_scene};
@@ -10,6 +9,7 @@ use armviz::traj::{
     EndConditions, Method, SmoothingOptions, allocate_durations, prove_trajectory, smooth_proven,
     time_scale,
 };
+use common::binary;
 
 fn options(method: Method) -> SmoothingOptions {
     SmoothingOptions {
@@ -149,27 +149,13 @@ fn every_plan_trajectory_starts_and_ends_at_rest_at_start_and_goal() {
 }
 
 fn traj_command(request: &str) -> (Option<i32>, String, String) {
-    let dir = std::env::temp_dir().join(format!("armviz-traj-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!(
+    let name = format!(
         "{:x}.json",
         request.len() * 7919 + request.bytes().map(u64::from).sum::<u64>() as usize
-    ));
-    std::fs::write(&path, request).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_armviz"))
-        .args(["traj", path.to_str().unwrap()])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child.stdin.take().unwrap().write_all(b"").unwrap();
-    let out = child.wait_with_output().unwrap();
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    );
+    let path = binary::write(&binary::scratch("traj"), &name, request);
+    let out = binary::armviz(&["traj", &path], "");
+    (out.code, out.stdout, out.stderr)
 }
 
 #[test]

@@ -8,6 +8,7 @@
 #![allow(dead_code)]
 
 pub mod binary;
+pub mod scratch;
 
 use armviz::collision::Ball;
 use armviz::robot::{Axis, Convention, Robot};

@@ -1,7 +1,6 @@
 //! The window driven headless through egui_kittest and its AccessKit tree, on the software
 //! adapter (lavapipe or llvmpipe) so the 3D view is drawn through the paint callback too.
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use egui::accesskit::Role;
@@ -11,8 +10,11 @@ use egui_kittest::{Harness, SnapshotOptions};
 use super::replay::Mode;
 use super::{ArmvizApp, Startup};
 use crate::scene::{Goal, Scene, builtin_scene};
+use scratch::scratch;
 
 mod random_edits;
+#[path = "../../../tests/common/scratch.rs"]
+mod scratch;
 
 fn seed() -> Scene {
     builtin_scene("seed").expect("the seed scene is built in")
@@ -52,12 +54,6 @@ fn plan_and_pause(h: &mut Harness<'_, ArmvizApp>) {
     wait_for_plan(h);
     h.get_by_label("Pause tree").click();
     h.run();
-}
-
-fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("armviz-app-{test}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("a temporary folder");
-    dir
 }
 
 #[test]
@@ -212,7 +208,7 @@ fn obstacles_are_added_and_removed() {
 
 #[test]
 fn open_save_open_round_trips_a_scene() {
-    let dir = temp_dir("round-trip");
+    let dir = scratch("round-trip");
     let path = dir.join("edited.toml");
     let mut h = harness(seed());
     h.get_by_label("Add obstacle").click();
@@ -293,7 +289,7 @@ fn saved_toml_reads_back_for_every_goal_kind() {
 
 #[test]
 fn the_json_export_describes_the_plan_as_planned() {
-    let dir = temp_dir("export-json");
+    let dir = scratch("export-json");
     let path = dir.join("planned.toml");
     let mut h = harness(seed());
     plan_and_pause(&mut h);
