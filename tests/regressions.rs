@@ -315,3 +315,53 @@ fn joints_spanning_many_turns_do_not_multiply_ik_solutions() {
         "{nearest:?}"
     );
 }
+
+/// Found by an adversarial run (issue "time-optimal trajectories", item 5): a 7 mm ball beside
+/// a link at the middle of a straight edge made shortcutting leave a waypoint 8.5e-6 rad from
+/// the start. Its segment got 4 ms, a jerk of 1218 rad/s³, and at dt = 10 ms the samples' qdd
+/// no longer agreed with qd. Now every segment lasts at least `MIN_SEGMENT_DURATION` and the
+/// samples are consistent.
+#[test]
+fn waypoints_a_hair_apart_get_no_needle_thin_segment() {
+    let text = r#"
+name = "adversary"
+clearance = 0.01
+[[obstacles]]
+center = [0.305799035170666, -0.5225614632648274, -0.06414188410815154]
+radius = 0.007220475807902422
+[start]
+q = [2.10013423200564, 2.003306954923425, -1.4883758539397398, 0.783078049262155, -0.21501055831007365, -0.6888735369905294]
+[goal]
+q = [2.3771331501151174, 2.3198518089118934, -0.9384718898327522, 0.3669674255836321, 0.30788624939399134, -0.6727509858458016]
+[planner]
+algorithm = "rrt-connect"
+seed = 1
+"#;
+    let scene = armviz::scene::Scene::parse(text, "adversary.toml", None).expect("valid");
+    let planned = scene.plan().expect("solvable");
+    let traj = &planned.smoothed.trajectory;
+    for h in traj.durations() {
+        assert!(*h >= armviz::traj::MIN_SEGMENT_DURATION, "{h} s segment");
+    }
+    let dt = scene.trajectory.dt;
+    let samples = traj.sample(dt).expect("samples");
+    let peak_jerk = samples
+        .iter()
+        .flat_map(|s| s.jerk.iter())
+        .fold(0.0_f64, |m, j| m.max(j.abs()));
+    assert!(peak_jerk < 100.0, "peak jerk {peak_jerk} rad/s³");
+    // Between samples qd changes by qdd·dt up to jerk·dt²/2 (Taylor); twice the sampled
+    // peak jerk allows for a peak between samples.
+    for pair in samples.windows(2) {
+        let h = pair[1].t - pair[0].t;
+        for j in 0..traj.dof() {
+            let predicted = pair[0].qdd[j] * h;
+            let actual = pair[1].qd[j] - pair[0].qd[j];
+            assert!(
+                (predicted - actual).abs() <= peak_jerk * h * h + 1e-12,
+                "t = {}: joint {j} qd changed {actual}, qdd predicts {predicted}",
+                pair[0].t
+            );
+        }
+    }
+}

@@ -11,9 +11,9 @@ use super::scene_or_seed;
 use crate::robot::solve_ik;
 use crate::scene::{Scene, one_line};
 use crate::traj::{
-    CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, Method, MinSnapOptions, MoveLOptions,
-    Sample, TimeLaw, TrajError, allocate_durations, check_sample_count, min_snap, move_l,
-    move_l_duration, time_scale,
+    CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, MIN_SEGMENT_DURATION, Method,
+    MinSnapOptions, MoveLOptions, Sample, TimeLaw, TrajError, allocate_durations,
+    check_sample_count, min_snap, move_l, move_l_duration, time_scale,
 };
 
 /// The request of CONTRACT.md, plus limit and pose keys (README documents them).
@@ -170,8 +170,13 @@ fn joint_space(
     let durations = match &request.durations {
         Some(d) => d.clone(),
         None => match (v_max, a_max) {
-            (Some(v), Some(a)) => allocate_durations(waypoints, &vec![v; dof], &vec![a; dof], 1e-3)
-                .map_err(|e| bad(e.to_string()))?,
+            (Some(v), Some(a)) => allocate_durations(
+                waypoints,
+                &vec![v; dof],
+                &vec![a; dof],
+                MIN_SEGMENT_DURATION,
+            )
+            .map_err(|e| bad(e.to_string()))?,
             _ => {
                 return Err(bad(
                     "give `durations`, or `v_max` and `a_max` to allocate them".into(),

@@ -28,7 +28,7 @@ pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
 pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, check_sample_count, sample_times};
 pub use proof::{Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven};
-pub use timing::{Trapezoid, allocate_durations, time_scale};
+pub use timing::{MIN_SEGMENT_DURATION, Trapezoid, allocate_durations, time_scale};
 
 /// Why a trajectory could not be built or sampled.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

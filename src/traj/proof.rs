@@ -6,7 +6,10 @@
 //! `Σ_j R_kj V_j` metres per second and the free radius of a checked instant is its margin
 //! divided by that. Every instant of [0, T] is covered, so `Free` is a proof, not a sample.
 
-use super::{EndConditions, Method, PiecewisePoly, TrajError, allocate_durations, time_scale};
+use super::{
+    EndConditions, MIN_SEGMENT_DURATION, Method, PiecewisePoly, TrajError, allocate_durations,
+    time_scale,
+};
 use crate::collision::{CollisionWorld, EdgeScratch, EdgeVerdict, PairDistance};
 
 /// What proving a trajectory found.
@@ -100,13 +103,18 @@ pub fn smooth_proven(
     polyline: &[Vec<f64>],
     options: &SmoothingOptions,
 ) -> Result<Smoothed, TrajError> {
-    let mut waypoints = polyline.to_vec();
     let mut checks = 0;
+    let mut waypoints = merge_close_waypoints(world, polyline, &mut checks);
     let mut inserted = 0;
     let mut rounds = options.max_rounds;
     let mut method = options.method;
     for round in 0..=options.max_rounds {
-        let durations = allocate_durations(&waypoints, &options.v_max, &options.a_max, 1e-3)?;
+        let durations = allocate_durations(
+            &waypoints,
+            &options.v_max,
+            &options.a_max,
+            MIN_SEGMENT_DURATION,
+        )?;
         let ends = EndConditions::default();
         let stalled =
             |e: &TrajError| matches!(e, TrajError::Solver { .. } | TrajError::Numerical(_));
@@ -179,6 +187,43 @@ pub fn smooth_proven(
     })
 }
 
+/// Waypoints closer than this to the previous kept one (rad, largest joint difference) are
+/// merged into it: a smooth curve through two nearly equal waypoints needs a very short piece,
+/// whose jerk grows as 1/h³ and which a control period cannot resolve.
+pub const MERGE_DISTANCE: f64 = 1e-3;
+
+/// `polyline` without interior waypoints within [`MERGE_DISTANCE`] of the previous kept one
+/// (or of the goal), where the straight edge that bypasses them is proven free; a waypoint
+/// whose bypass cannot be proven stays, so the result is still a proven polyline.
+fn merge_close_waypoints(
+    world: &CollisionWorld,
+    polyline: &[Vec<f64>],
+    checks: &mut u64,
+) -> Vec<Vec<f64>> {
+    let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < MERGE_DISTANCE);
+    let Some((goal, interior)) = polyline.split_last() else {
+        return Vec::new();
+    };
+    let mut scratch = EdgeScratch::default();
+    let mut kept: Vec<Vec<f64>> = Vec::with_capacity(polyline.len());
+    for (i, point) in interior.iter().enumerate() {
+        let next = &polyline[i + 1];
+        if let Some(last) = kept.last() {
+            let next_is_goal = i + 2 == polyline.len();
+            if close(last, point) || next_is_goal && close(point, goal) {
+                let report = world.prove_edge(last, next, &mut scratch);
+                *checks += u64::from(report.checks);
+                if report.is_free() {
+                    continue;
+                }
+            }
+        }
+        kept.push(point.clone());
+    }
+    kept.push(goal.clone());
+    kept
+}
+
 /// The waypoint segment a trajectory piece belongs to.
 fn segment_of_piece(traj: &PiecewisePoly, durations: &[f64], piece: usize) -> usize {
     if traj.durations().len() == durations.len() {
@@ -201,11 +246,56 @@ fn stop_at_each(
     waypoints: &[Vec<f64>],
     options: &SmoothingOptions,
 ) -> Result<PiecewisePoly, TrajError> {
-    let durations = allocate_durations(waypoints, &options.v_max, &options.a_max, 1e-3)?;
+    let durations = allocate_durations(
+        waypoints,
+        &options.v_max,
+        &options.a_max,
+        MIN_SEGMENT_DURATION,
+    )?;
     let mut pieces = Vec::new();
     for (pair, h) in waypoints.windows(2).zip(&durations) {
         let single = Method::MinJerk.build(pair, &[*h], &EndConditions::default())?;
         pieces.push(time_scale(&single, &options.v_max, &options.a_max)?.0);
     }
     PiecewisePoly::concatenate(&pieces)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::{Ball, balls};
+    use crate::scene::builtin_robot;
+
+    fn world(obstacles: &[Ball]) -> CollisionWorld {
+        CollisionWorld::new(builtin_robot(), balls(obstacles), &[], 0.01)
+    }
+
+    #[test]
+    fn waypoints_a_hair_apart_merge_where_the_bypass_is_proven() {
+        let start = vec![0.0; 6];
+        let hair = vec![1e-4, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let goal = vec![0.5, -0.3, 0.2, 0.0, 0.0, 0.0];
+        let near_goal: Vec<f64> = goal.iter().map(|g| g + 5e-4).collect();
+        let mut checks = 0;
+        let open = world(&[]);
+        let polyline = [start.clone(), hair.clone(), near_goal, goal.clone()];
+        let merged = merge_close_waypoints(&open, &polyline, &mut checks);
+        assert_eq!(merged, vec![start.clone(), goal.clone()]);
+        assert!(checks > 0, "the bypasses were proven");
+        // A bypass that cannot be proven (a ball at the tool point at its end) keeps the hair.
+        let far = vec![0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+        let polyline = [start.clone(), hair.clone(), far.clone()];
+        assert_eq!(
+            merge_close_waypoints(&open, &polyline, &mut checks).len(),
+            2
+        );
+        let frames = builtin_robot().fk(&far);
+        let p = frames[5].translation.vector;
+        let blocked = world(&[Ball {
+            center: [p.x, p.y, p.z],
+            radius: 0.02,
+        }]);
+        let merged = merge_close_waypoints(&blocked, &polyline, &mut checks);
+        assert_eq!(merged.len(), 3, "an unprovable bypass keeps its waypoint");
+    }
 }

@@ -51,8 +51,13 @@ impl Trapezoid {
     }
 }
 
+/// The shortest segment armviz allocates, s: nearly equal waypoints would otherwise get a
+/// piece so short that its jerk (∝ 1/h³) explodes and a 10 ms control period skips it.
+pub const MIN_SEGMENT_DURATION: f64 = 0.05;
+
 /// Durations per segment: the slowest joint's trapezoidal time for that segment's move with
-/// its `v_max` and `a_max`, and at least `min_duration` (> 0).
+/// its `v_max` and `a_max`, and at least `min_duration` (> 0; [`MIN_SEGMENT_DURATION`] is
+/// the floor armviz itself uses).
 ///
 /// These are lower bounds for a rest-to-rest move of each segment alone; smooth interpolants
 /// through them may still exceed the limits, which [`time_scale`] then corrects.
