@@ -4,6 +4,7 @@
 //! [`collision`] (exact cylinder–ball distances, proven-free edges), [`plan`] (RRT family,
 //! event log, shortcutting), [`traj`] (min-jerk, min-snap, B-spline, Cartesian moves, proven
 //! smoothing), [`scene`] (TOML files, validation, built-in assets), [`render`] (wgpu),
+//! [`view`] (a scene and its plan at one moment of the replay, as a frame to render),
 //! [`app`] (the eframe window) and [`cli`] (the commands of CONTRACT.md).
 //!
 //! ```
@@ -28,3 +29,4 @@ pub mod render;
 pub mod robot;
 pub mod scene;
 pub mod traj;
+pub mod view;

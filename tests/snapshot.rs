@@ -8,9 +8,9 @@
 
 use std::path::PathBuf;
 
-use armviz::render::scene_view::{SceneView, TreeGeometry, TreeStep, build_frame, default_camera};
 use armviz::render::{Frame, Headless, diff_images};
 use armviz::scene::{Scene, builtin_scene};
+use armviz::view::{SceneView, TreeGeometry, TreeStep, build_frame, default_camera};
 use image::RgbaImage;
 
 const WIDTH: u32 = 320;

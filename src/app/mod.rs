@@ -25,9 +25,9 @@ use state::Model;
 use viewport::Viewport;
 use worker::{Job, Worker};
 
-use crate::render::scene_view::{SceneView, TreeStep, build_frame, default_camera};
 use crate::render::{Frame, OrbitCamera};
 use crate::scene::Scene;
+use crate::view::{SceneView, build_frame, default_camera};
 
 /// What `run` prints when there is no display to open a window on.
 pub const NO_DISPLAY: &str =
@@ -293,45 +293,18 @@ impl ArmvizApp {
         }
     }
 
-    /// The frame the viewport shows for the current replay mode.
+    /// The frame the viewport shows for the current replay moment.
     fn scene_frame(&self) -> Frame {
-        let plan = self.model.plan.as_ref();
-        let mut q = self.model.q.clone();
-        let (mut tree, mut path, mut trail) = (None, None, None);
-        match (self.replay.mode, plan) {
-            (Mode::Tree, Some(p)) => {
-                if let Some(log) = p.log().filter(|l| l.iterations() > 0) {
-                    let iteration = self.replay.iteration.min(log.iterations() - 1);
-                    tree = Some(TreeStep {
-                        log,
-                        geometry: &p.geometry,
-                        iteration,
-                        mark: true,
-                    });
-                    if iteration + 1 == log.iterations() {
-                        path = p.planned().map(|x| x.smoothed.waypoints.as_slice());
-                    }
-                }
-            }
-            (Mode::Trajectory, Some(p)) => {
-                if let Some(planned) = p.planned() {
-                    q = planned.smoothed.trajectory.eval(self.replay.t).q;
-                    path = Some(planned.smoothed.waypoints.as_slice());
-                    trail = Some(p.trail.as_slice());
-                }
-            }
-            (_, Some(p)) => trail = Some(p.trail.as_slice()),
-            _ => {}
-        }
+        let timeline = self
+            .model
+            .plan
+            .as_ref()
+            .map(|p| p.timeline())
+            .unwrap_or_default();
+        let shown = timeline.show(self.replay.moment(), &self.model.q);
         build_frame(&SceneView {
-            scene: &self.model.scene,
-            world: &self.model.world,
-            q: &q,
-            camera: self.viewport.camera,
-            tree,
-            path,
-            trail,
             selected_obstacle: self.model.selected,
+            ..shown.in_scene(&self.model.scene, &self.model.world, self.viewport.camera)
         })
     }
 

@@ -1,6 +1,8 @@
 //! What the viewport replays: the pendant's pose, the tree's growth iteration by iteration,
 //! or the trajectory in time.
 
+use crate::view::Moment;
+
 /// How long the tree growth takes when it auto-plays after a plan, seconds.
 const AUTO_TREE_SECONDS: f64 = 4.0;
 
@@ -49,6 +51,15 @@ impl Default for Replay {
 }
 
 impl Replay {
+    /// The moment the viewport shows.
+    pub fn moment(&self) -> Moment {
+        match self.mode {
+            Mode::Pose => Moment::Pose,
+            Mode::Tree => Moment::Tree(self.iteration),
+            Mode::Trajectory => Moment::Trajectory(self.t),
+        }
+    }
+
     /// After a fresh plan: play the tree growth from the start in a few seconds, then the
     /// trajectory.
     pub fn start_tree(&mut self, iterations: usize) {

@@ -5,17 +5,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use glam::Vec3;
-
 use crate::collision::{Ball, CheckReport, CollisionWorld};
 use crate::plan::{EventLog, SearchResult};
-use crate::render::scene_view::{TreeGeometry, tool_point};
 use crate::robot::Robot;
 use crate::scene::{Goal, Planned, Scene};
 use crate::traj::Sample;
+use crate::view::{Timeline, Traces};
 
-/// Points of the tool-point trail and of the plotted curves per trajectory.
-const TRAIL_POINTS: usize = 200;
+/// Points of the plotted curves per trajectory.
 const CURVE_POINTS: usize = 600;
 
 pub struct Model {
@@ -189,9 +186,8 @@ pub struct PlanView {
     pub outcome: Result<Planned, String>,
     /// The search of a failed run, still worth replaying (e.g. an exhausted budget).
     pub failed_search: Option<Box<SearchResult>>,
-    pub geometry: TreeGeometry,
-    /// Tool-point positions along the trajectory.
-    pub trail: Vec<Vec3>,
+    /// Tool points of the search's nodes and along the trajectory.
+    pub traces: Traces,
     /// The trajectory sampled evenly for the plots.
     pub curves: Vec<Sample>,
     /// Wall-clock time of the whole request (search, shortening, smoothing, proof).
@@ -214,30 +210,23 @@ impl PlanView {
             (Ok(p), _) => Some(&p.search.log),
             (Err(_), search) => search.as_ref().map(|s| &s.log),
         };
-        let geometry = log
-            .map(|log| TreeGeometry::new(&scene.robot, log))
-            .unwrap_or_default();
-        let (trail, curves) = match &outcome {
-            Ok(p) => {
-                let traj = &p.smoothed.trajectory;
-                let at = |i: usize, n: usize| traj.duration() * i as f64 / n as f64;
-                let trail = (0..=TRAIL_POINTS)
-                    .map(|i| tool_point(&scene.robot, &traj.eval(at(i, TRAIL_POINTS)).q))
-                    .collect();
-                let curves = (0..=CURVE_POINTS)
-                    .map(|i| traj.eval(at(i, CURVE_POINTS)))
-                    .collect();
-                (trail, curves)
+        let motion = outcome.as_ref().ok().map(|p| &p.smoothed);
+        let traces = Traces::new(&scene.robot, log, motion);
+        let curves = match motion {
+            Some(m) => {
+                let traj = &m.trajectory;
+                (0..=CURVE_POINTS)
+                    .map(|i| traj.eval(traj.duration() * i as f64 / CURVE_POINTS as f64))
+                    .collect()
             }
-            Err(_) => (Vec::new(), Vec::new()),
+            None => Vec::new(),
         };
         Self {
             revision,
             scene: planned_scene,
             outcome,
             failed_search,
-            geometry,
-            trail,
+            traces,
             curves,
             elapsed_ms: began.elapsed().as_secs_f64() * 1e3,
             live,
@@ -254,6 +243,12 @@ impl PlanView {
 
     pub fn planned(&self) -> Option<&Planned> {
         self.outcome.as_ref().ok()
+    }
+
+    /// The search and the trajectory as the views replay them.
+    pub fn timeline(&self) -> Timeline<'_> {
+        let motion = self.planned().map(|p| &p.smoothed);
+        Timeline::new(self.log(), motion, &self.traces)
     }
 
     /// Trajectory duration, seconds.

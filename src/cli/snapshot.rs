@@ -2,14 +2,10 @@
 
 use std::path::PathBuf;
 
-use glam::Vec3;
-
 use super::CliError;
-use crate::render::scene_view::{
-    SceneView, TreeGeometry, TreeStep, build_frame, default_camera, tool_point,
-};
 use crate::render::{Headless, OrbitCamera};
 use crate::scene::{PlanError, Scene};
+use crate::view::{Moment, Timeline, Traces, build_frame, default_camera};
 
 /// The arguments of `armviz snapshot`.
 #[derive(clap::Args, Debug)]
@@ -87,8 +83,6 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
         )));
     }
     let wants_plan = args.plan || args.time.is_some() || args.tree_step.is_some();
-    let world = scene.collision_world();
-    let mut q = scene.start.clone();
     let planned = if wants_plan {
         let planned = scene
             .plan()
@@ -96,61 +90,30 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
                 code: f.exit_code(),
                 message: format!("{}: {}", args.scene.display(), f.describe(&scene)),
             })?;
-        if let Some(t) = args.time {
-            q = planned.smoothed.trajectory.eval(t).q;
-        }
         Some(planned)
     } else {
         None
     };
-    let geometry = planned
-        .as_ref()
-        .map(|p| TreeGeometry::new(&scene.robot, &p.search.log));
-    let trail: Option<Vec<Vec3>> = planned.as_ref().map(|p| {
-        let traj = &p.smoothed.trajectory;
-        let steps = 200;
-        (0..=steps)
-            .map(|i| {
-                tool_point(
-                    &scene.robot,
-                    &traj.eval(traj.duration() * i as f64 / steps as f64).q,
-                )
-            })
-            .collect()
-    });
-    let tree = match (&planned, &geometry) {
-        (Some(p), Some(g)) => {
-            let last = p.search.log.iterations().saturating_sub(1);
-            if let Some(step) = args.tree_step
-                && step > last
-            {
-                return Err(CliError::input(format!(
-                    "--tree-step {step}: the search has iterations 0..={last}"
-                )));
-            }
-            Some(TreeStep {
-                log: &p.search.log,
-                geometry: g,
-                iteration: args.tree_step.unwrap_or(last),
-                mark: args.tree_step.is_some(),
-            })
+    let log = planned.as_ref().map(|p| &p.search.log);
+    let motion = planned.as_ref().map(|p| &p.smoothed);
+    let traces = Traces::new(&scene.robot, log, motion);
+    let timeline = Timeline::new(log, motion, &traces);
+    if let Some(step) = args.tree_step {
+        let last = timeline.iterations().saturating_sub(1);
+        if step > last {
+            return Err(CliError::input(format!(
+                "--tree-step {step}: the search has iterations 0..={last}"
+            )));
         }
-        _ => None,
-    };
-    let frame = build_frame(&SceneView {
-        scene: &scene,
-        world: &world,
-        q: &q,
-        camera,
-        tree,
-        path: planned.as_ref().map(|p| p.smoothed.waypoints.as_slice()),
-        trail: if args.tree_step.is_some() {
-            None
-        } else {
-            trail.as_deref()
-        },
-        selected_obstacle: None,
-    });
+    }
+    let pose = args
+        .time
+        .and_then(|t| timeline.pose_at(t))
+        .unwrap_or_else(|| scene.start.clone());
+    let moment = args.tree_step.map_or(Moment::Pose, Moment::Tree);
+    let shown = timeline.with_outcome(timeline.show(moment, &pose));
+    let world = scene.collision_world();
+    let frame = build_frame(&shown.in_scene(&scene, &world, camera));
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("snapshot: {e}")))?;
     let image = headless
         .render_png(&frame, width, height)

@@ -1,6 +1,8 @@
 //! Draws a resolved scene texture into a pass of any colour format with 1 sample and no depth
 //! (e.g. egui's render pass), so it looks the same as the PNG read back from the texture.
 
+use super::pipeline::{PipelineSpec, Shader};
+
 /// What the fragment shader does to the sampled colour; see `MODE` in `shaders/blit.wgsl`.
 fn mode(source: wgpu::TextureFormat, target: wgpu::TextureFormat) -> f64 {
     match (source.is_srgb(), target.is_srgb()) {
@@ -47,49 +49,28 @@ impl BlitPipeline {
                 },
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("armviz blit"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let code = [
-            include_str!("../../shaders/color.wgsl"),
-            include_str!("../../shaders/blit.wgsl"),
-        ]
-        .join("\n");
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("blit.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(code.into()),
-        });
-        let constants = [("MODE", mode(source_format, target_format))];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("armviz blit"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let shader = Shader::new(
+            device,
+            "blit.wgsl",
+            &[
+                include_str!("../../shaders/color.wgsl"),
+                include_str!("../../shaders/blit.wgsl"),
+            ],
+            vec![("MODE", mode(source_format, target_format))],
+        );
+        let pipeline = PipelineSpec {
+            label: "armviz blit",
+            shader: &shader,
+            bind_groups: &[Some(&layout)],
+            buffers: &[],
+            fragment_entry: "fs_main",
+            cull_mode: None,
+            depth: None,
+            blend: None,
+            format: target_format,
+            sample_count: 1,
+        }
+        .build(device);
         // Linear filtering only matters when the viewport is not 1:1 with the texture
         // (fractional egui scale factors); at 1:1 it samples texel centres exactly.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {

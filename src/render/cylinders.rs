@@ -4,16 +4,23 @@ use std::f32::consts::TAU;
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
-use wgpu::util::DeviceExt;
 
+use super::buffers::{GrowBuffer, Mesh};
 use super::frame::{AxesInstance, CylinderInstance, palette};
-use super::{GrowBuffer, PipelineContext};
+use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
 
 /// Facets around the circumference: enough for smooth silhouettes at typical link sizes.
 const SEGMENTS: u32 = 32;
 
 /// Rod radius of coordinate axes, relative to their length.
 const AXIS_RADIUS: f32 = 0.035;
+
+/// Position and normal of a [`MeshVertex`].
+const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+/// `p0`, `radius`, `p1` and `color` of a [`CylinderInstance`].
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+    wgpu::vertex_attr_array![2 => Float32x3, 3 => Float32, 4 => Float32x3, 5 => Float32x4];
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -24,9 +31,7 @@ struct MeshVertex {
 
 pub(super) struct CylinderRenderer {
     pipeline: wgpu::RenderPipeline,
-    vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    index_count: u32,
+    mesh: Mesh,
     instances: GrowBuffer,
     instance_count: u32,
     /// Axes converted to rods, kept to reuse its allocation between frames.
@@ -35,73 +40,33 @@ pub(super) struct CylinderRenderer {
 
 impl CylinderRenderer {
     pub(super) fn new(ctx: &PipelineContext) -> Self {
-        let device = ctx.device;
         let (verts, idx) = unit_cylinder();
-        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("cylinder mesh vertices"),
-            contents: bytemuck::cast_slice(&verts),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("cylinder mesh indices"),
-            contents: bytemuck::cast_slice(&idx),
-            usage: wgpu::BufferUsages::INDEX,
-        });
         let shader = ctx.shader(
             "cylinders.wgsl",
             include_str!("../../shaders/cylinders.wgsl"),
         );
-        let constants = ctx.constants();
-        let layout = ctx.layout(None);
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("cylinders"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                buffers: &[
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: size_of::<MeshVertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-                    }),
-                    Some(wgpu::VertexBufferLayout {
-                        array_stride: size_of::<CylinderInstance>() as u64,
-                        step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &wgpu::vertex_attr_array![
-                            2 => Float32x3, 3 => Float32, 4 => Float32x3, 5 => Float32x4
-                        ],
-                    }),
-                ],
-            },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(ctx.depth(true, wgpu::CompareFunction::Less)),
-            multisample: ctx.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                targets: &ctx.target(None),
+        let buffers = [
+            buffer_layout::<MeshVertex>(wgpu::VertexStepMode::Vertex, &MESH_ATTRIBUTES),
+            buffer_layout::<CylinderInstance>(wgpu::VertexStepMode::Instance, &INSTANCE_ATTRIBUTES),
+        ];
+        let pipeline = PipelineSpec {
+            buffers: &buffers,
+            cull_mode: Some(wgpu::Face::Back),
+            depth: Some(Depth {
+                write: true,
+                compare: wgpu::CompareFunction::Less,
             }),
-            multiview_mask: None,
-            cache: None,
-        });
+            ..ctx.spec("cylinders", &shader)
+        }
+        .build(ctx.device);
         Self {
             pipeline,
-            vertices,
-            indices,
-            index_count: idx.len() as u32,
-            instances: GrowBuffer::new(device, "cylinder instances", wgpu::BufferUsages::VERTEX),
+            mesh: Mesh::new(ctx.device, "cylinder mesh", &verts, &idx),
+            instances: GrowBuffer::new(
+                ctx.device,
+                "cylinder instances",
+                wgpu::BufferUsages::VERTEX,
+            ),
             instance_count: 0,
             axes_scratch: Vec::new(),
         }
@@ -128,14 +93,12 @@ impl CylinderRenderer {
     }
 
     pub(super) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        if self.instance_count == 0 {
-            return;
-        }
-        pass.set_pipeline(&self.pipeline);
-        pass.set_vertex_buffer(0, self.vertices.slice(..));
-        pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
-        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
-        pass.draw_indexed(0..self.index_count, 0, 0..self.instance_count);
+        self.mesh.draw(
+            pass,
+            &self.pipeline,
+            &self.instances.buffer,
+            0..self.instance_count,
+        );
     }
 }
 

@@ -2,8 +2,9 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use super::PipelineContext;
+use super::buffers::Uniform;
 use super::frame::Grid;
+use super::pipeline::{Depth, PipelineContext, PipelineSpec};
 
 /// Layout matches `GridParams` in `shaders/grid.wgsl`.
 #[repr(C)]
@@ -18,76 +19,29 @@ struct GridParams {
 
 pub(super) struct GridRenderer {
     pipeline: wgpu::RenderPipeline,
-    params: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    params: Uniform<GridParams>,
     visible: bool,
 }
 
 impl GridRenderer {
     pub(super) fn new(ctx: &PipelineContext) -> Self {
-        let device = ctx.device;
-        let params_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("grid params layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let params = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("grid params"),
-            size: size_of::<GridParams>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("grid params"),
-            layout: &params_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: params.as_entire_binding(),
-            }],
-        });
+        let params = Uniform::new(ctx.device, "grid params");
         let shader = ctx.shader("grid.wgsl", include_str!("../../shaders/grid.wgsl"));
-        let constants = ctx.constants();
-        let layout = ctx.layout(Some(&params_layout));
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("grid"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                buffers: &[],
-            },
-            // Visible from below too, when the camera dips under the table.
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(ctx.depth(false, wgpu::CompareFunction::Less)),
-            multisample: ctx.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                targets: &ctx.target(Some(wgpu::BlendState::ALPHA_BLENDING)),
+        let [globals] = ctx.globals;
+        // No culling: visible from below too, when the camera dips under the table.
+        let pipeline = PipelineSpec {
+            bind_groups: &[globals, Some(&params.layout)],
+            depth: Some(Depth {
+                write: false,
+                compare: wgpu::CompareFunction::Less,
             }),
-            multiview_mask: None,
-            cache: None,
-        });
+            blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+            ..ctx.spec("grid", &shader)
+        }
+        .build(ctx.device);
         Self {
             pipeline,
             params,
-            bind_group,
             visible: false,
         }
     }
@@ -102,14 +56,14 @@ impl GridRenderer {
                 major_color: g.major_color,
                 floor_color: g.floor_color,
             };
-            queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&params));
+            self.params.write(queue, &params);
         }
     }
 
     pub(super) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         if self.visible {
             pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(1, &self.bind_group, &[]);
+            pass.set_bind_group(1, &self.params.bind_group, &[]);
             pass.draw(0..6, 0..1);
         }
     }

@@ -17,13 +17,13 @@ pub mod camera;
 pub mod frame;
 pub mod headless;
 pub mod image_diff;
-pub mod scene_view;
 pub mod target;
 
+mod buffers;
 mod cylinders;
 mod grid;
-mod lines;
-mod markers;
+mod pipeline;
+mod quads;
 mod spheres;
 
 pub use blit::BlitPipeline;
@@ -36,8 +36,11 @@ pub use headless::{Headless, render_png};
 pub use image_diff::{DiffReport, ImageSizeMismatch, diff_images};
 pub use target::SceneTarget;
 
+use buffers::Uniform;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
+use pipeline::PipelineContext;
+use quads::QuadRenderer;
 
 /// Depth format of every scene pass.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -95,143 +98,18 @@ struct Globals {
     viewport: [f32; 4],
 }
 
-/// Shared pieces every primitive renderer needs to build its pipeline.
-struct PipelineContext<'a> {
-    device: &'a wgpu::Device,
-    globals_layout: &'a wgpu::BindGroupLayout,
-    color_format: wgpu::TextureFormat,
-    sample_count: u32,
-}
-
-impl PipelineContext<'_> {
-    /// Compiles `source` after the shared WGSL prelude (colour helpers, globals, lighting).
-    fn shader(&self, label: &str, source: &str) -> wgpu::ShaderModule {
-        let code = [
-            include_str!("../../shaders/color.wgsl"),
-            include_str!("../../shaders/common.wgsl"),
-            source,
-        ]
-        .join("\n");
-        self.device
-            .create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(code.into()),
-            })
-    }
-
-    /// Override constants for the prelude: a linear colour target gets sRGB-encoded values
-    /// from the shader so the stored image looks the same as with an sRGB target.
-    fn constants(&self) -> [(&'static str, f64); 1] {
-        let encode = if self.color_format.is_srgb() {
-            0.0
-        } else {
-            1.0
-        };
-        [("ENCODE_SRGB", encode)]
-    }
-
-    fn layout(&self, extra: Option<&wgpu::BindGroupLayout>) -> wgpu::PipelineLayout {
-        let layouts = [Some(self.globals_layout), extra];
-        let count = if extra.is_some() { 2 } else { 1 };
-        self.device
-            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("armviz scene layout"),
-                bind_group_layouts: &layouts[..count],
-                immediate_size: 0,
-            })
-    }
-
-    fn depth(&self, write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
-        wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(write),
-            depth_compare: Some(compare),
-            stencil: wgpu::StencilState::default(),
-            bias: wgpu::DepthBiasState::default(),
-        }
-    }
-
-    fn multisample(&self) -> wgpu::MultisampleState {
-        wgpu::MultisampleState {
-            count: self.sample_count,
-            ..Default::default()
-        }
-    }
-
-    fn target(&self, blend: Option<wgpu::BlendState>) -> [Option<wgpu::ColorTargetState>; 1] {
-        [Some(wgpu::ColorTargetState {
-            format: self.color_format,
-            blend,
-            write_mask: wgpu::ColorWrites::ALL,
-        })]
-    }
-}
-
-/// A vertex/instance buffer that grows (to the next power of two) when a frame needs more.
-struct GrowBuffer {
-    label: &'static str,
-    usage: wgpu::BufferUsages,
-    buffer: wgpu::Buffer,
-}
-
-impl GrowBuffer {
-    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages) -> Self {
-        let usage = usage | wgpu::BufferUsages::COPY_DST;
-        let buffer = Self::create(device, label, usage, 4096);
-        Self {
-            label,
-            usage,
-            buffer,
-        }
-    }
-
-    fn create(
-        device: &wgpu::Device,
-        label: &str,
-        usage: wgpu::BufferUsages,
-        size: u64,
-    ) -> wgpu::Buffer {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size,
-            usage,
-            mapped_at_creation: false,
-        })
-    }
-
-    /// Makes room for `bytes` bytes; the old contents are discarded (every frame rewrites them).
-    fn reserve(&mut self, device: &wgpu::Device, bytes: u64) {
-        if bytes > self.buffer.size() {
-            let size = bytes.next_power_of_two();
-            self.buffer = Self::create(device, self.label, self.usage, size);
-        }
-    }
-
-    /// Uploads `parts` back to back from offset 0, growing first if needed.
-    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, parts: &[&[u8]]) {
-        let total: usize = parts.iter().map(|p| p.len()).sum();
-        self.reserve(device, total as u64);
-        let mut offset = 0;
-        for part in parts.iter().filter(|p| !p.is_empty()) {
-            queue.write_buffer(&self.buffer, offset, part);
-            offset += part.len() as u64;
-        }
-    }
-}
-
 /// Draws a whole [`Frame`]: create once, then per frame [`prepare`](Self::prepare) (uploads)
 /// and [`paint`](Self::paint) (records draws). `paint` only needs `&self`, so it works in an
 /// egui-wgpu paint callback's `RenderPass<'static>` as well as in [`SceneTarget::render`].
 pub struct SceneRenderer {
     color_format: wgpu::TextureFormat,
     sample_count: u32,
-    globals: wgpu::Buffer,
-    globals_bind_group: wgpu::BindGroup,
+    globals: Uniform<Globals>,
     cylinders: cylinders::CylinderRenderer,
     spheres: spheres::SphereRenderer,
-    lines: lines::LineRenderer,
+    lines: QuadRenderer<LineSegment>,
     grid: grid::GridRenderer,
-    markers: markers::MarkerRenderer,
+    markers: QuadRenderer<Marker>,
     background: wgpu::Color,
 }
 
@@ -244,49 +122,22 @@ impl SceneRenderer {
         color_format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Self {
-        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("armviz globals layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("armviz globals"),
-            size: size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("armviz globals"),
-            layout: &globals_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
+        let globals = Uniform::new(device, "armviz globals");
         let ctx = PipelineContext {
             device,
-            globals_layout: &globals_layout,
+            globals: [Some(&globals.layout)],
             color_format,
             sample_count,
         };
         Self {
             color_format,
             sample_count,
-            globals,
-            globals_bind_group,
             cylinders: cylinders::CylinderRenderer::new(&ctx),
             spheres: spheres::SphereRenderer::new(&ctx),
-            lines: lines::LineRenderer::new(&ctx),
+            lines: QuadRenderer::new(&ctx),
             grid: grid::GridRenderer::new(&ctx),
-            markers: markers::MarkerRenderer::new(&ctx),
+            markers: QuadRenderer::new(&ctx),
+            globals,
             background: wgpu::Color::BLACK,
         }
     }
@@ -321,7 +172,7 @@ impl SceneRenderer {
             light_dir: key_light(camera).extend(0.0).to_array(),
             viewport: [size.x, size.y, frame.line_width_px.max(0.5), 0.0],
         };
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        self.globals.write(queue, &globals);
 
         self.cylinders
             .prepare(device, queue, &frame.cylinders, &frame.axes);
@@ -348,7 +199,7 @@ impl SceneRenderer {
     /// (depth writes on), then the blended floor/grid and transparent spheres back to front
     /// (depth test only), then markers on top of everything.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_bind_group(0, &self.globals_bind_group, &[]);
+        pass.set_bind_group(0, &self.globals.bind_group, &[]);
         self.cylinders.paint(pass);
         self.spheres.paint_opaque(pass);
         self.lines.paint(pass);

@@ -4,20 +4,24 @@
 use std::collections::HashMap;
 
 use glam::Vec3;
-use wgpu::util::DeviceExt;
 
+use super::buffers::{GrowBuffer, Mesh};
 use super::frame::SphereInstance;
-use super::{GrowBuffer, PipelineContext};
+use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
 
 /// Icosahedron subdivisions: 3 gives 1280 triangles, smooth at full-screen size.
 const SUBDIVISIONS: u32 = 3;
 
+/// A unit-sphere vertex: its position, which is also its normal.
+const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x3];
+/// `center`, `radius` and `color` of a [`SphereInstance`].
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![1 => Float32x3, 2 => Float32, 3 => Float32x4];
+
 pub(super) struct SphereRenderer {
     opaque: wgpu::RenderPipeline,
     transparent: wgpu::RenderPipeline,
-    vertices: wgpu::Buffer,
-    indices: wgpu::Buffer,
-    index_count: u32,
+    mesh: Mesh,
     instances: GrowBuffer,
     opaque_count: u32,
     transparent_count: u32,
@@ -27,66 +31,27 @@ pub(super) struct SphereRenderer {
 
 impl SphereRenderer {
     pub(super) fn new(ctx: &PipelineContext) -> Self {
-        let device = ctx.device;
         let (verts, idx) = icosphere(SUBDIVISIONS);
-        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("sphere mesh vertices"),
-            contents: bytemuck::cast_slice(&verts),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("sphere mesh indices"),
-            contents: bytemuck::cast_slice(&idx),
-            usage: wgpu::BufferUsages::INDEX,
-        });
         let shader = ctx.shader("spheres.wgsl", include_str!("../../shaders/spheres.wgsl"));
-        let constants = ctx.constants();
-        let layout = ctx.layout(None);
         let buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: size_of::<[f32; 3]>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: size_of::<SphereInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![1 => Float32x3, 2 => Float32, 3 => Float32x4],
-            }),
+            buffer_layout::<[f32; 3]>(wgpu::VertexStepMode::Vertex, &MESH_ATTRIBUTES),
+            buffer_layout::<SphereInstance>(wgpu::VertexStepMode::Instance, &INSTANCE_ATTRIBUTES),
         ];
-        let pipeline =
-            |label: &str, fs: &str, depth_write: bool, blend: Option<wgpu::BlendState>| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &shader,
-                        entry_point: Some("vs_main"),
-                        compilation_options: wgpu::PipelineCompilationOptions {
-                            constants: &constants,
-                            ..Default::default()
-                        },
-                        buffers: &buffers,
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        cull_mode: Some(wgpu::Face::Back),
-                        ..Default::default()
-                    },
-                    depth_stencil: Some(ctx.depth(depth_write, wgpu::CompareFunction::Less)),
-                    multisample: ctx.multisample(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &shader,
-                        entry_point: Some(fs),
-                        compilation_options: wgpu::PipelineCompilationOptions {
-                            constants: &constants,
-                            ..Default::default()
-                        },
-                        targets: &ctx.target(blend),
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            };
+        // Transparent balls test depth but do not write it, so those behind still blend in.
+        let pipeline = |label: &str, fragment_entry: &str, write: bool, blend| {
+            PipelineSpec {
+                buffers: &buffers,
+                fragment_entry,
+                cull_mode: Some(wgpu::Face::Back),
+                depth: Some(Depth {
+                    write,
+                    compare: wgpu::CompareFunction::Less,
+                }),
+                blend,
+                ..ctx.spec(label, &shader)
+            }
+            .build(ctx.device)
+        };
         Self {
             opaque: pipeline("opaque spheres", "fs_opaque", true, None),
             transparent: pipeline(
@@ -95,10 +60,8 @@ impl SphereRenderer {
                 false,
                 Some(wgpu::BlendState::ALPHA_BLENDING),
             ),
-            vertices,
-            indices,
-            index_count: idx.len() as u32,
-            instances: GrowBuffer::new(device, "sphere instances", wgpu::BufferUsages::VERTEX),
+            mesh: Mesh::new(ctx.device, "sphere mesh", &verts, &idx),
+            instances: GrowBuffer::new(ctx.device, "sphere instances", wgpu::BufferUsages::VERTEX),
             opaque_count: 0,
             transparent_count: 0,
             scratch: Vec::new(),
@@ -125,30 +88,17 @@ impl SphereRenderer {
         self.transparent_count = (self.scratch.len() - opaque) as u32;
     }
 
-    fn bind(&self, pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline) {
-        pass.set_pipeline(pipeline);
-        pass.set_vertex_buffer(0, self.vertices.slice(..));
-        pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
-        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
-    }
-
     pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
-        if self.opaque_count > 0 {
-            self.bind(pass, &self.opaque);
-            pass.draw_indexed(0..self.index_count, 0, 0..self.opaque_count);
-        }
+        let opaque = 0..self.opaque_count;
+        self.mesh
+            .draw(pass, &self.opaque, &self.instances.buffer, opaque);
     }
 
     pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
-        if self.transparent_count > 0 {
-            self.bind(pass, &self.transparent);
-            let start = self.opaque_count;
-            pass.draw_indexed(
-                0..self.index_count,
-                0,
-                start..start + self.transparent_count,
-            );
-        }
+        let start = self.opaque_count;
+        let transparent = start..start + self.transparent_count;
+        self.mesh
+            .draw(pass, &self.transparent, &self.instances.buffer, transparent);
     }
 }
 

@@ -1,0 +1,160 @@
+use std::sync::OnceLock;
+
+use super::*;
+use crate::plan::Outcome;
+use crate::render::palette;
+use crate::scene::{Planned, Scene, builtin_scene};
+
+/// The seed scene and its plan, made once for all tests here.
+fn seed() -> &'static (Scene, Planned, Traces) {
+    static SEED: OnceLock<(Scene, Planned, Traces)> = OnceLock::new();
+    SEED.get_or_init(|| {
+        let scene = builtin_scene("seed").expect("built in");
+        let planned = scene.plan().expect("the seed scene is solvable");
+        let traces = Traces::new(
+            &scene.robot,
+            Some(&planned.search.log),
+            Some(&planned.smoothed),
+        );
+        (scene, planned, traces)
+    })
+}
+
+fn timeline() -> Timeline<'static> {
+    let (_, planned, traces) = seed();
+    Timeline::new(Some(&planned.search.log), Some(&planned.smoothed), traces)
+}
+
+#[test]
+fn the_trail_runs_from_the_trajectory_start_to_its_end() {
+    let (scene, planned, traces) = seed();
+    let trajectory = &planned.smoothed.trajectory;
+    assert_eq!(traces.trail.len(), TRAIL_POINTS + 1);
+    let at = |t: f64| tool_point(&scene.robot, &trajectory.eval(t).q);
+    assert_eq!(traces.trail[0], at(0.0));
+    assert_eq!(traces.trail[TRAIL_POINTS], at(trajectory.duration()));
+    assert_eq!(traces.tree.positions.len(), planned.search.log.node_count());
+}
+
+#[test]
+fn moments_spread_evenly_over_what_plays() {
+    let timeline = timeline();
+    let last = timeline.iterations() - 1;
+    let tree = timeline.moments(Play::Tree, 5);
+    assert_eq!(tree.len(), 5);
+    assert_eq!(tree[0], Moment::Tree(0));
+    assert_eq!(tree[2], Moment::Tree((last as f64 / 2.0).round() as usize));
+    assert_eq!(tree[4], Moment::Tree(last));
+    assert_eq!(timeline.moments(Play::Tree, 1), [Moment::Tree(last)]);
+
+    let duration = timeline.duration().expect("a trajectory");
+    let motion = timeline.moments(Play::Trajectory, 3);
+    assert_eq!(
+        motion,
+        [
+            Moment::Trajectory(0.0),
+            Moment::Trajectory(duration / 2.0),
+            Moment::Trajectory(duration),
+        ]
+    );
+    let none = Timeline::default();
+    assert!(none.moments(Play::Tree, 5).is_empty());
+    assert!(none.moments(Play::Trajectory, 5).is_empty());
+}
+
+#[test]
+fn each_moment_shows_its_own_parts() {
+    let (scene, planned, _) = seed();
+    let timeline = timeline();
+    let last = timeline.iterations() - 1;
+    let pose = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6];
+
+    let still = timeline.show(Moment::Pose, &pose);
+    assert_eq!(still.q, pose);
+    assert!(still.tree.is_none() && still.path.is_none());
+    assert_eq!(still.trail.map(<[_]>::len), Some(TRAIL_POINTS + 1));
+
+    let growing = timeline.show(Moment::Tree(3), &pose);
+    let step = growing.tree.expect("a tree");
+    assert_eq!((step.iteration, step.mark), (3, true));
+    assert!(growing.path.is_none(), "no path before the search ends");
+    assert!(growing.trail.is_none());
+    assert_eq!(growing.q, pose);
+
+    let ended = timeline.show(Moment::Tree(last + 100), &pose);
+    assert_eq!(ended.tree.expect("a tree").iteration, last);
+    assert_eq!(ended.path, Some(planned.smoothed.waypoints.as_slice()));
+
+    let moving = timeline.show(Moment::Trajectory(0.5), &pose);
+    assert_eq!(moving.q, planned.smoothed.trajectory.eval(0.5).q);
+    assert!(moving.path.is_some() && moving.trail.is_some() && moving.tree.is_none());
+
+    for moment in [Moment::Pose, Moment::Tree(3), Moment::Trajectory(0.5)] {
+        let shown = Timeline::default().show(moment, &scene.start);
+        assert_eq!(shown.q, scene.start, "{moment:?}");
+        assert!(shown.tree.is_none() && shown.path.is_none() && shown.trail.is_none());
+    }
+}
+
+#[test]
+fn the_outcome_adds_the_whole_tree_and_the_path() {
+    let (scene, _, _) = seed();
+    let timeline = timeline();
+    let last = timeline.iterations() - 1;
+    let summary = timeline.with_outcome(timeline.show(Moment::Pose, &scene.start));
+    let step = summary.tree.expect("the whole tree");
+    assert_eq!((step.iteration, step.mark), (last, false));
+    assert!(summary.path.is_some() && summary.trail.is_some());
+
+    let marked = timeline.with_outcome(timeline.show(Moment::Tree(3), &scene.start));
+    let step = marked.tree.expect("the step's tree");
+    assert_eq!((step.iteration, step.mark), (3, true));
+    assert!(marked.path.is_some() && marked.trail.is_none());
+}
+
+#[test]
+fn a_marked_step_poses_the_arm_at_its_extension() {
+    let (scene, planned, _) = seed();
+    let log = &planned.search.log;
+    let world = scene.collision_world();
+    let timeline = timeline();
+    let frame_at = |k: usize| {
+        let shown = timeline.show(Moment::Tree(k), &scene.start);
+        build_frame(&shown.in_scene(scene, &world, default_camera()))
+    };
+    let tool_axes = |frame: &crate::render::Frame| frame.axes[1].pose.w_axis.truncate();
+
+    let added = log
+        .events
+        .iter()
+        .position(|e| e.outcome == Outcome::Added)
+        .expect("the search added a node");
+    let marks = timeline
+        .show(Moment::Tree(added), &scene.start)
+        .tree
+        .unwrap()
+        .marks();
+    let Some(Marks {
+        extension: Extension::Added(node),
+        ..
+    }) = marks
+    else {
+        panic!("iteration {added} added a node: {marks:?}");
+    };
+    let frame = frame_at(added);
+    assert_eq!(frame.markers.len(), 3, "sample, nearest and new node");
+    let at_node = tool_point(&scene.robot, log.node(node));
+    assert!((tool_axes(&frame) - at_node).length() < 1e-5);
+
+    let blocked = (0..log.iterations())
+        .find(|&k| log.blocked_target(k).is_some())
+        .expect("the seed search was blocked at least once");
+    let frame = frame_at(blocked);
+    assert_eq!(frame.markers.len(), 2, "sample and nearest");
+    let red = frame
+        .cylinders
+        .iter()
+        .filter(|c| c.color == palette::COLLISION)
+        .count();
+    assert!(red >= 1, "the blocked cylinder is drawn red");
+}

@@ -1,0 +1,96 @@
+//! The search tree as the replay shows it: its nodes' tool points, computed once per search,
+//! and what one iteration marks.
+
+use glam::Vec3;
+
+use super::tool_point;
+use crate::plan::{EventLog, Outcome};
+use crate::robot::Robot;
+
+/// Tool-point positions of every node of a search, computed once per search so replaying
+/// any iteration only slices them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TreeGeometry {
+    pub positions: Vec<Vec3>,
+    /// The iteration in which each node joined (0 for roots).
+    pub iterations: Vec<u32>,
+}
+
+impl TreeGeometry {
+    pub fn new(robot: &Robot, log: &EventLog) -> Self {
+        let positions = (0..log.node_count())
+            .map(|i| tool_point(robot, log.node(i)))
+            .collect();
+        let mut iterations = vec![0u32; log.node_count()];
+        let mut first = 0usize;
+        for (k, event) in log.events.iter().enumerate() {
+            let end = event.nodes_after as usize;
+            for it in iterations.iter_mut().take(end).skip(first) {
+                *it = k as u32;
+            }
+            first = first.max(end);
+        }
+        Self {
+            positions,
+            iterations,
+        }
+    }
+}
+
+/// The search tree at one iteration of its replay.
+#[derive(Debug, Clone, Copy)]
+pub struct TreeStep<'a> {
+    pub log: &'a EventLog,
+    pub geometry: &'a TreeGeometry,
+    pub iteration: usize,
+    /// Mark the iteration's sample, extended node and new node.
+    pub mark: bool,
+}
+
+/// What one iteration of the search did, in joint space: the replay marks it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marks {
+    /// The iteration's random sample.
+    pub sample: Vec<f64>,
+    /// The node it extended.
+    pub near: usize,
+    pub extension: Extension,
+}
+
+/// How the extension towards the sample ended, as far as the replay draws it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Extension {
+    /// It added node `.0`: the arm is drawn there.
+    Added(usize),
+    /// `cylinder` hit an obstacle on the way to `target`: the arm is drawn at the target.
+    Blocked { target: Vec<f64>, cylinder: usize },
+    /// Nothing to draw (unprovable, out of limits, too close, or no target recorded).
+    Other,
+}
+
+impl TreeStep<'_> {
+    /// The iteration's marks, if this step is marked and the iteration exists.
+    pub fn marks(&self) -> Option<Marks> {
+        if !self.mark || self.iteration >= self.log.iterations() {
+            return None;
+        }
+        let widen = |q: &[f32]| q.iter().map(|&v| f64::from(v)).collect::<Vec<f64>>();
+        let event = self.log.events[self.iteration];
+        let extension = match event.outcome {
+            Outcome::Added | Outcome::Reached => Extension::Added(event.nodes_after as usize - 1),
+            Outcome::Blocked => match self.log.blocked_target(self.iteration) {
+                Some(target) => Extension::Blocked {
+                    target: widen(target),
+                    cylinder: event.cylinder as usize,
+                },
+                None => Extension::Other,
+            },
+            _ => Extension::Other,
+        };
+        Some(Marks {
+            sample: widen(self.log.sample(self.iteration)),
+            near: event.near as usize,
+            extension,
+        })
+    }
+}
