@@ -112,17 +112,20 @@ impl<T: Pod> Uniform<T> {
     }
 }
 
-/// An indexed triangle mesh (vertex buffer slot 0) drawn once per instance (slot 1).
-pub(super) struct Mesh {
+/// An indexed triangle mesh (vertex buffer slot 0) drawn once per instance, with the buffer
+/// its instances are uploaded to (slot 1).
+pub(super) struct InstancedMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    instances: GrowBuffer,
 }
 
-impl Mesh {
+impl InstancedMesh {
+    /// `label` names the buffers: "`label` vertices", "… indices", "… instances".
     pub(super) fn new<V: Pod>(
         device: &wgpu::Device,
-        label: &str,
+        label: &'static str,
         vertices: &[V],
         indices: &[u16],
     ) -> Self {
@@ -133,27 +136,29 @@ impl Mesh {
                 usage,
             })
         };
+        let vertex = wgpu::BufferUsages::VERTEX;
         Self {
-            vertices: buffer(
-                "vertices",
-                bytemuck::cast_slice(vertices),
-                wgpu::BufferUsages::VERTEX,
-            ),
+            vertices: buffer("vertices", bytemuck::cast_slice(vertices), vertex),
             indices: buffer(
                 "indices",
                 bytemuck::cast_slice(indices),
                 wgpu::BufferUsages::INDEX,
             ),
             index_count: indices.len() as u32,
+            instances: GrowBuffer::new(device, label, vertex),
         }
     }
 
-    /// Draws the instances `range` of `instances` with `pipeline`; nothing when it is empty.
+    /// Uploads the instances, `parts` back to back.
+    pub(super) fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, parts: &[&[u8]]) {
+        self.instances.write(device, queue, parts);
+    }
+
+    /// Draws the instances `range` with `pipeline`; nothing when it is empty.
     pub(super) fn draw(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         pipeline: &wgpu::RenderPipeline,
-        instances: &wgpu::Buffer,
         range: Range<u32>,
     ) {
         if range.is_empty() {
@@ -161,7 +166,7 @@ impl Mesh {
         }
         pass.set_pipeline(pipeline);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
-        pass.set_vertex_buffer(1, instances.slice(..));
+        pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
         pass.draw_indexed(0..self.index_count, 0, range);
     }

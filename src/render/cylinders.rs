@@ -5,7 +5,7 @@ use std::f32::consts::TAU;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use super::buffers::{GrowBuffer, Mesh};
+use super::buffers::InstancedMesh;
 use super::frame::{AxesInstance, CylinderInstance, palette};
 use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
 
@@ -31,8 +31,7 @@ struct MeshVertex {
 
 pub(super) struct CylinderRenderer {
     pipeline: wgpu::RenderPipeline,
-    mesh: Mesh,
-    instances: GrowBuffer,
+    mesh: InstancedMesh,
     instance_count: u32,
     /// Axes converted to rods, kept to reuse its allocation between frames.
     axes_scratch: Vec<CylinderInstance>,
@@ -61,12 +60,7 @@ impl CylinderRenderer {
         .build(ctx.device);
         Self {
             pipeline,
-            mesh: Mesh::new(ctx.device, "cylinder mesh", &verts, &idx),
-            instances: GrowBuffer::new(
-                ctx.device,
-                "cylinder instances",
-                wgpu::BufferUsages::VERTEX,
-            ),
+            mesh: InstancedMesh::new(ctx.device, "cylinder", &verts, &idx),
             instance_count: 0,
             axes_scratch: Vec::new(),
         }
@@ -81,7 +75,7 @@ impl CylinderRenderer {
     ) {
         self.axes_scratch.clear();
         self.axes_scratch.extend(axes.iter().flat_map(axes_rods));
-        self.instances.write(
+        self.mesh.write(
             device,
             queue,
             &[
@@ -93,12 +87,7 @@ impl CylinderRenderer {
     }
 
     pub(super) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        self.mesh.draw(
-            pass,
-            &self.pipeline,
-            &self.instances.buffer,
-            0..self.instance_count,
-        );
+        self.mesh.draw(pass, &self.pipeline, 0..self.instance_count);
     }
 }
 

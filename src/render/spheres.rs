@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use glam::Vec3;
 
-use super::buffers::{GrowBuffer, Mesh};
+use super::buffers::InstancedMesh;
 use super::frame::SphereInstance;
 use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
 
@@ -21,8 +21,7 @@ const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
 pub(super) struct SphereRenderer {
     opaque: wgpu::RenderPipeline,
     transparent: wgpu::RenderPipeline,
-    mesh: Mesh,
-    instances: GrowBuffer,
+    mesh: InstancedMesh,
     opaque_count: u32,
     transparent_count: u32,
     /// Opaque spheres followed by the sorted transparent ones, reused between frames.
@@ -60,8 +59,7 @@ impl SphereRenderer {
                 false,
                 Some(wgpu::BlendState::ALPHA_BLENDING),
             ),
-            mesh: Mesh::new(ctx.device, "sphere mesh", &verts, &idx),
-            instances: GrowBuffer::new(ctx.device, "sphere instances", wgpu::BufferUsages::VERTEX),
+            mesh: InstancedMesh::new(ctx.device, "sphere", &verts, &idx),
             opaque_count: 0,
             transparent_count: 0,
             scratch: Vec::new(),
@@ -82,23 +80,20 @@ impl SphereRenderer {
         self.scratch
             .extend(spheres.iter().filter(|s| s.is_transparent()));
         sort_back_to_front(&mut self.scratch[opaque..], eye);
-        self.instances
+        self.mesh
             .write(device, queue, &[bytemuck::cast_slice(&self.scratch)]);
         self.opaque_count = opaque as u32;
         self.transparent_count = (self.scratch.len() - opaque) as u32;
     }
 
     pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
-        let opaque = 0..self.opaque_count;
-        self.mesh
-            .draw(pass, &self.opaque, &self.instances.buffer, opaque);
+        self.mesh.draw(pass, &self.opaque, 0..self.opaque_count);
     }
 
     pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
         let start = self.opaque_count;
         let transparent = start..start + self.transparent_count;
-        self.mesh
-            .draw(pass, &self.transparent, &self.instances.buffer, transparent);
+        self.mesh.draw(pass, &self.transparent, transparent);
     }
 }
 
