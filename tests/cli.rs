@@ -2,7 +2,8 @@
 
 mod common;
 
-use common::binary::{Run, armviz, scratch};
+use common::binary::{Run, armviz};
+use common::scratch::scratch;
 
 fn stdout_lines(out: &Run) -> Vec<serde_json::Value> {
     out.stdout

@@ -12,7 +12,8 @@ use std::fmt::Write as _;
 use std::process::Command;
 use std::time::Duration;
 
-use common::binary::{MEMORY_KIB, Run, armviz_with, scratch, write};
+use common::binary::{MEMORY_KIB, Run, armviz_with, write};
+use common::scratch::scratch;
 
 fn armviz(args: &[&str], stdin: &str, deadline: Duration) -> Run {
     armviz_with(args, stdin, deadline, &[])

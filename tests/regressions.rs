@@ -203,9 +203,7 @@ fn armviz(args: &[&str], stdin: &str) -> (Option<i32>, String) {
 }
 
 fn scratch_file(name: &str, text: &str) -> String {
-    let path = common::binary::scratch("regressions").join(name);
-    std::fs::write(&path, text).expect("scratch file");
-    path.to_str().expect("utf-8").to_string()
+    common::binary::write(&common::scratch::scratch("regressions"), name, text)
 }
 
 /// Found by the `jsonl` and `traj_request` fuzz targets: serde's "unknown field" message

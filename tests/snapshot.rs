@@ -213,7 +213,7 @@ fn the_tree_frame_has_one_segment_per_non_root_node() {
 
 #[test]
 fn armviz_snapshot_renders_every_shipped_scene() {
-    let dir = binary::scratch("snapshots");
+    let dir = common::scratch::scratch("snapshots");
     for (name, _) in armviz::scene::BUILTIN_SCENES {
         let out = dir.join(format!("{name}.png"));
         let out_arg = out.to_str().expect("utf-8 path");

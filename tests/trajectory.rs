@@ -153,7 +153,7 @@ fn traj_command(request: &str) -> (Option<i32>, String, String) {
         "{:x}.json",
         request.len() * 7919 + request.bytes().map(u64::from).sum::<u64>() as usize
     );
-    let path = binary::write(&binary::scratch("traj"), &name, request);
+    let path = binary::write(&common::scratch::scratch("traj"), &name, request);
     let out = binary::armviz(&["traj", &path], "");
     (out.code, out.stdout, out.stderr)
 }

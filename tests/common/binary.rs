@@ -8,8 +8,6 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-pub use super::scratch::scratch;
-
 /// Address-space cap of every child, KiB.
 pub const MEMORY_KIB: u64 = 4 << 20;
 /// Deadline of a run that names none: generous for a debug build on a loaded 2-core machine.
