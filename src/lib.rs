@@ -23,6 +23,7 @@
 pub mod app;
 pub mod cli;
 pub mod collision;
+mod names;
 pub mod plan;
 pub mod render;
 pub mod robot;

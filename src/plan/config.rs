@@ -1,7 +1,6 @@
 //! What a planning query asks for.
 
-use std::fmt;
-use std::str::FromStr;
+use crate::names::spelled;
 
 /// The planners of CONTRACT.md.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -12,34 +11,15 @@ pub enum Algorithm {
     RrtStar,
 }
 
-impl Algorithm {
-    pub const ALL: [Algorithm; 3] = [Algorithm::Rrt, Algorithm::RrtConnect, Algorithm::RrtStar];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::Rrt => "rrt",
-            Algorithm::RrtConnect => "rrt-connect",
-            Algorithm::RrtStar => "rrt-star",
-        }
-    }
-}
-
-impl fmt::Display for Algorithm {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Algorithm {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Algorithm::ALL
-            .into_iter()
-            .find(|a| a.name() == s)
-            .ok_or_else(|| format!("unknown planner `{s}`, expected rrt, rrt-connect or rrt-star"))
-    }
-}
+spelled!(
+    Algorithm,
+    "planner",
+    [
+        Rrt = "rrt",
+        RrtConnect = "rrt-connect",
+        RrtStar = "rrt-star"
+    ]
+);
 
 /// The seed's per-joint goal tolerance, in multiples of ten steps (SEED.md §3); joints past the
 /// sixth reuse the last factor.

@@ -3,12 +3,13 @@
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::names::spelled;
+
 /// A rigid transform with a rotation matrix: cheaper to compose and apply than a quaternion.
 pub type Pose = IsometryMatrix3<f64>;
 
 /// Which DH convention the link table follows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Convention {
     /// Craig: `T(i-1,i) = RotX(alpha[i-1]) TransX(a[i-1]) RotZ(theta[i]) TransZ(d[i])`.
     #[default]
@@ -16,6 +17,12 @@ pub enum Convention {
     /// Denavit–Hartenberg: `T(i-1,i) = RotZ(theta[i]) TransZ(d[i]) TransX(a[i]) RotX(alpha[i])`.
     Standard,
 }
+
+spelled!(
+    Convention,
+    "convention",
+    [Modified = "modified", Standard = "standard"]
+);
 
 /// One revolute joint and the link it moves.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,13 +35,14 @@ pub struct Link {
 }
 
 /// An axis of a link frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Axis {
     X,
     Y,
     Z,
 }
+
+spelled!(Axis, "axis", [X = "x", Y = "y", Z = "z"]);
 
 impl Axis {
     pub fn index(self) -> usize {

@@ -1,11 +1,23 @@
-//! The TOML shapes of CONTRACT.md, as written by users; `validate` turns them into models.
+//! The TOML shapes of the scene and robot files (README "Files"), read and written alike:
+//! `validate` turns them into models, `write` turns models back into them. A new key is a
+//! field here plus its line in each of those two.
+//!
+//! A robot's own keys appear twice, in [`RobotFile`] and inline in [`RobotSection`]: serde's
+//! `flatten` would lose the spans that place errors, so both lend a [`RobotKeys`] view.
 
-use serde::Deserialize;
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
 use crate::robot::{Axis, Convention};
 
-#[derive(Debug, Deserialize)]
+/// A value read from no file, for the writer: spans only place read errors.
+pub fn unspanned<T>(value: T) -> Spanned<T> {
+    Spanned::new(0..0, value)
+}
+
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     pub name: Option<String>,
@@ -20,7 +32,7 @@ pub struct SceneFile {
 }
 
 /// `[robot]`: a file reference or the robot's keys inline, plus an optional limits override.
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotSection {
     pub file: Option<Spanned<String>>,
@@ -41,6 +53,18 @@ impl RobotSection {
             || self.links.is_some()
             || self.cylinders.is_some()
     }
+
+    /// The inline robot's keys; `section` is where the section starts in its file.
+    pub fn keys(&self, section: Range<usize>) -> RobotKeys<'_> {
+        RobotKeys {
+            name: self.name.as_deref(),
+            convention: self.convention,
+            base: self.base.as_ref(),
+            links: self.links.as_deref().unwrap_or_default(),
+            cylinders: self.cylinders.as_deref().unwrap_or_default(),
+            section: Some(section),
+        }
+    }
 }
 
 /// A robot file.
@@ -55,7 +79,31 @@ pub struct RobotFile {
     pub cylinders: Vec<Spanned<CylinderFile>>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+impl RobotFile {
+    pub fn keys(&self) -> RobotKeys<'_> {
+        RobotKeys {
+            name: self.name.as_deref(),
+            convention: self.convention,
+            base: self.base.as_ref(),
+            links: &self.links,
+            cylinders: &self.cylinders,
+            section: None,
+        }
+    }
+}
+
+/// A robot's own keys, from a robot file or a scene's inline `[robot]`.
+pub struct RobotKeys<'a> {
+    pub name: Option<&'a str>,
+    pub convention: Option<Convention>,
+    pub base: Option<&'a Spanned<BaseFile>>,
+    pub links: &'a [Spanned<LinkFile>],
+    pub cylinders: &'a [Spanned<CylinderFile>],
+    /// Where the keys start: the `[robot]` section (a robot file is placed by its name).
+    pub section: Option<Range<usize>>,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BaseFile {
     #[serde(default)]
@@ -64,7 +112,7 @@ pub struct BaseFile {
     pub rpy: [f64; 3],
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinkFile {
     pub alpha: Spanned<f64>,
@@ -74,7 +122,7 @@ pub struct LinkFile {
     pub limits: Option<Spanned<[f64; 2]>>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderFile {
     pub frame: Spanned<i64>,
@@ -84,20 +132,20 @@ pub struct CylinderFile {
     pub radius: Spanned<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleFile {
     pub center: Spanned<[f64; 3]>,
     pub radius: Spanned<f64>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct StartFile {
     pub q: Spanned<Vec<f64>>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct GoalFile {
     pub q: Option<Spanned<Vec<f64>>>,
@@ -105,14 +153,14 @@ pub struct GoalFile {
     pub pose: Option<Spanned<PoseFile>>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseFile {
     pub position: [f64; 3],
     pub rotation: [[f64; 3]; 3],
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerFile {
     pub algorithm: Option<Spanned<String>>,
@@ -125,7 +173,7 @@ pub struct PlannerFile {
     pub time_budget_ms: Option<Spanned<f64>>,
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectoryFile {
     pub method: Option<Spanned<String>>,

@@ -1,18 +1,27 @@
-//! Scene and robot files (CONTRACT.md), their validation, and the built-in assets.
+//! Scene and robot files (CONTRACT.md): reading, validation, writing, and the built-in assets.
 
 mod assets;
+mod check;
+mod error;
 mod file;
 mod plan_json;
 mod query;
 mod validate;
+mod write;
 
-use std::fmt;
 use std::path::{Component, Path, PathBuf};
 
 pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
+pub use check::{
+    MAX_ANGLE, MAX_DURATION, MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, check_robot,
+};
+pub use error::{
+    BaseField, CylinderField, Field, FieldError, LinkField, ObstacleField, PlannerField,
+    RobotField, SceneError, TrajectoryField, one_line,
+};
 pub use plan_json::plan_json;
 pub use query::{PlanError, PlanFailure, Planned, SMOOTHING_ROUNDS, Searched};
-pub use validate::{MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES};
+pub use write::scene_toml;
 
 use crate::collision::{Ball, CollisionWorld, balls};
 use crate::plan::PlannerConfig;
@@ -24,38 +33,6 @@ use validate::Source;
 pub const DEFAULT_CLEARANCE: f64 = 0.01;
 /// Smallest control period accepted, seconds.
 pub const MIN_DT: f64 = 1e-6;
-
-/// One line naming the file, line, key and reason.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub struct SceneError {
-    pub file: String,
-    pub line: Option<usize>,
-    pub key: String,
-    pub message: String,
-}
-
-impl fmt::Display for SceneError {
-    /// One line: line breaks that the file's text put into a name or message are escaped.
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", one_line(&self.file))?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
-        }
-        if !self.key.is_empty() {
-            write!(f, ": {}", one_line(&self.key))?;
-        }
-        write!(f, ": {}", one_line(&self.message))
-    }
-}
-
-/// `text` with `\n` and `\r` escaped, so that a message quoting user text stays one line.
-pub fn one_line(text: &str) -> std::borrow::Cow<'_, str> {
-    if text.contains(['\n', '\r']) {
-        text.replace('\n', "\\n").replace('\r', "\\r").into()
-    } else {
-        text.into()
-    }
-}
 
 /// What the planner should reach.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,7 +100,7 @@ impl Scene {
                     _ => Err(SceneError {
                         file: display,
                         line: None,
-                        key: String::new(),
+                        field: None,
                         message: format!("cannot read: {err}"),
                     }),
                 }
@@ -183,5 +160,5 @@ fn normalise(path: &Path) -> PathBuf {
 pub fn parse_robot(text: &str, name: &str) -> Result<Robot, SceneError> {
     let src = Source { name, text };
     let parsed: file::RobotFile = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
-    validate::robot_from_file(&src, parsed)
+    validate::robot_from_file(&src, &parsed)
 }

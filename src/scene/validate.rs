@@ -1,27 +1,32 @@
 //! Turns parsed TOML into validated models; every error names the file, the line and the key.
+//! Models are built from the file's shapes and checked by `check`, as the window checks them;
+//! what only a file can get wrong (a negative frame, `rpy` out of range, a key's units) is
+//! checked here.
 
 use std::ops::Range;
 
 use nalgebra::{Matrix3, Rotation3, Translation3};
 use toml::Spanned;
 
-use super::file::{
-    CylinderFile, GoalFile, LinkFile, ObstacleFile, PlannerFile, RobotFile, RobotSection,
-    SceneFile, TrajectoryFile,
+use super::check::{
+    MAX_ANGLE, MAX_DURATION, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, check_limits, check_obstacle,
+    check_robot, check_rpy, finite, frame_index, not_negative, positive, shown,
 };
-use super::{Goal, Scene, SceneError, TrajectorySettings};
+use super::error::{
+    CylinderField, Field, FieldError, LinkField, ObstacleField, PlannerField, RobotField,
+    SceneError, TrajectoryField,
+};
+use super::file::{
+    GoalFile, ObstacleFile, PlannerFile, RobotFile, RobotKeys, RobotSection, SceneFile,
+    TrajectoryFile,
+};
+use super::{Goal, Scene, TrajectorySettings};
 use crate::collision::Ball;
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig};
-use crate::robot::{Convention, Link, LinkCylinder, Pose, Robot, pose_from_rpy};
+use crate::robot::{Link, LinkCylinder, Pose, Robot, pose_from_rpy};
 
 /// Default joint limits when a link gives none: the seed samples [-π, π].
 const DEFAULT_LIMITS: [f64; 2] = [-std::f64::consts::PI, std::f64::consts::PI];
-/// Most joints a chain may have; bounds every per-joint allocation.
-pub const MAX_JOINTS: usize = 64;
-/// Most obstacles a scene may hold.
-pub const MAX_OBSTACLES: usize = 100_000;
-/// Largest coordinate or length accepted, in metres: beyond it nothing is a robot cell.
-pub const MAX_LENGTH: f64 = 1.0e4;
 
 /// Where the text being validated came from, to place errors.
 pub struct Source<'a> {
@@ -39,190 +44,146 @@ impl Source<'_> {
             + 1
     }
 
-    pub fn error(
-        &self,
-        span: Option<Range<usize>>,
-        key: &str,
-        message: impl Into<String>,
-    ) -> SceneError {
+    /// `error` placed in this file, at the line of `span`.
+    fn place(&self, span: Option<Range<usize>>, error: FieldError) -> SceneError {
         SceneError {
             file: self.name.to_string(),
             line: span.map(|s| self.line(&s)),
-            key: key.to_string(),
-            message: message.into(),
+            field: Some(error.field),
+            message: error.message,
         }
     }
 
-    fn at<T>(&self, value: &Spanned<T>, key: &str, message: impl Into<String>) -> SceneError {
-        self.error(Some(value.span()), key, message)
+    fn at<T>(&self, value: &Spanned<T>, field: Field, message: impl Into<String>) -> SceneError {
+        self.place(Some(value.span()), FieldError::new(field, message))
     }
 
     /// A TOML or serde error as one line.
     pub fn toml_error(&self, error: &toml::de::Error) -> SceneError {
-        let message = error.message().trim().replace('\n', " ");
-        self.error(error.span(), "", message)
+        SceneError {
+            file: self.name.to_string(),
+            line: error.span().map(|s| self.line(&s)),
+            field: None,
+            message: error.message().trim().replace('\n', " "),
+        }
     }
 
-    fn finite(&self, value: &Spanned<f64>, key: &str) -> Result<f64, SceneError> {
-        let v = *value.get_ref();
-        if !v.is_finite() {
-            return Err(self.at(value, key, format!("{v} is not a finite number")));
-        }
-        if v.abs() > MAX_LENGTH {
-            return Err(self.at(
-                value,
-                key,
-                format!("{} is out of range (|x| <= {MAX_LENGTH})", shown(v)),
-            ));
-        }
-        Ok(v)
-    }
-
-    fn finite_all<const N: usize>(
+    /// The number at `value`, when `check` accepts it.
+    fn number(
         &self,
-        value: &Spanned<[f64; N]>,
-        key: &str,
-    ) -> Result<[f64; N], SceneError> {
-        let v = *value.get_ref();
-        if let Some(bad) = v.iter().find(|x| !x.is_finite() || x.abs() > MAX_LENGTH) {
-            let bad = shown(*bad);
-            return Err(self.at(value, key, format!("{bad} is not a finite number in range")));
+        value: &Spanned<f64>,
+        field: Field,
+        check: impl FnOnce(f64) -> Result<f64, String>,
+    ) -> Result<f64, SceneError> {
+        check(*value.get_ref()).map_err(|message| self.at(value, field, message))
+    }
+}
+
+impl RobotKeys<'_> {
+    /// Where in the file `field` is.
+    fn span_of(&self, field: RobotField) -> Option<Range<usize>> {
+        match field {
+            RobotField::Base(_) => self.base.map(Spanned::span),
+            RobotField::Links => self
+                .links
+                .get(super::MAX_JOINTS)
+                .map(Spanned::span)
+                .or_else(|| self.section.clone()),
+            RobotField::Link(i, field) => {
+                let link = self.links.get(i)?.get_ref();
+                match field {
+                    LinkField::Alpha => Some(link.alpha.span()),
+                    LinkField::A => Some(link.a.span()),
+                    LinkField::D => Some(link.d.span()),
+                    LinkField::Offset => link.offset.as_ref().map(Spanned::span),
+                    LinkField::LimitLo | LinkField::LimitHi | LinkField::Limits => {
+                        link.limits.as_ref().map(Spanned::span)
+                    }
+                }
+            }
+            RobotField::Cylinder(i, field) => {
+                let cylinder = self.cylinders.get(i)?.get_ref();
+                Some(match field {
+                    CylinderField::Frame => cylinder.frame.span(),
+                    CylinderField::From => cylinder.from.span(),
+                    CylinderField::To | CylinderField::FromTo => cylinder.to.span(),
+                    CylinderField::Radius => cylinder.radius.span(),
+                })
+            }
         }
-        Ok(v)
     }
 
-    fn positive(&self, value: &Spanned<f64>, key: &str) -> Result<f64, SceneError> {
-        let v = self.finite(value, key)?;
-        if v <= 0.0 {
-            return Err(self.at(value, key, format!("must be > 0, got {}", shown(v))));
-        }
-        Ok(v)
+    /// The robot the keys describe, unchecked but for what the model cannot show.
+    fn to_robot(&self) -> Result<Robot, FieldError<RobotField>> {
+        let base = match self.base {
+            Some(base) => {
+                let b = base.get_ref();
+                let rpy = check_rpy(b.rpy).map_err(|e| e.within(RobotField::Base))?;
+                pose_from_rpy(b.translation, rpy)
+            }
+            None => Pose::identity(),
+        };
+        let links: Vec<Link> = self
+            .links
+            .iter()
+            .map(|link| {
+                let l = link.get_ref();
+                Link {
+                    alpha: *l.alpha.get_ref(),
+                    a: *l.a.get_ref(),
+                    d: *l.d.get_ref(),
+                    offset: l.offset.as_ref().map_or(0.0, |o| *o.get_ref()),
+                    limits: l.limits.as_ref().map_or(DEFAULT_LIMITS, |l| *l.get_ref()),
+                }
+            })
+            .collect();
+        let dof = links.len();
+        let cylinders = self
+            .cylinders
+            .iter()
+            .enumerate()
+            .map(|(i, cylinder)| {
+                let c = cylinder.get_ref();
+                // A negative frame does not fit the model: refused here, in the words
+                // `check_robot` uses for a frame past the chain.
+                let frame = *c.frame.get_ref();
+                let frame = usize::try_from(frame)
+                    .or_else(|_| frame_index(frame, dof))
+                    .map_err(|message| {
+                        FieldError::new(RobotField::Cylinder(i, CylinderField::Frame), message)
+                    })?;
+                Ok(LinkCylinder {
+                    frame,
+                    axis: c.axis,
+                    from: *c.from.get_ref(),
+                    to: *c.to.get_ref(),
+                    radius: *c.radius.get_ref(),
+                })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(Robot {
+            name: self.name.unwrap_or("robot").to_string(),
+            convention: self.convention.unwrap_or_default(),
+            base,
+            links,
+            cylinders,
+        })
     }
+}
 
-    fn limits(&self, value: &Spanned<[f64; 2]>, key: &str) -> Result<[f64; 2], SceneError> {
-        let [lo, hi] = self.finite_all(value, key)?;
-        if lo >= hi {
-            return Err(self.at(
-                value,
-                key,
-                format!(
-                    "lower limit {} must be < upper limit {}",
-                    shown(lo),
-                    shown(hi)
-                ),
-            ));
-        }
-        Ok([lo, hi])
-    }
+/// Builds the robot that `keys` describe and checks it.
+fn robot_from_keys(src: &Source, keys: &RobotKeys) -> Result<Robot, SceneError> {
+    let place = |error: FieldError<RobotField>| {
+        src.place(keys.span_of(error.field), error.within(Field::Robot))
+    };
+    let robot = keys.to_robot().map_err(place)?;
+    check_robot(&robot).map_err(place)?;
+    Ok(robot)
 }
 
 /// Validates a robot file's content.
-pub fn robot_from_file(src: &Source, file: RobotFile) -> Result<Robot, SceneError> {
-    build_robot(
-        src,
-        file.name,
-        file.convention,
-        file.base,
-        Some(file.links),
-        Some(file.cylinders),
-        None,
-    )
-}
-
-#[allow(clippy::too_many_arguments)]
-fn build_robot(
-    src: &Source,
-    name: Option<String>,
-    convention: Option<Convention>,
-    base: Option<Spanned<super::file::BaseFile>>,
-    links: Option<Vec<Spanned<LinkFile>>>,
-    cylinders: Option<Vec<Spanned<CylinderFile>>>,
-    section_span: Option<Range<usize>>,
-) -> Result<Robot, SceneError> {
-    let base_pose = match &base {
-        Some(b) => {
-            let value = b.get_ref();
-            let check = |v: [f64; 3]| v.iter().all(|x| x.is_finite() && x.abs() <= MAX_LENGTH);
-            if !check(value.translation) || !check(value.rpy) {
-                return Err(src.at(b, "base", "translation and rpy must be finite numbers"));
-            }
-            pose_from_rpy(value.translation, value.rpy)
-        }
-        None => Pose::identity(),
-    };
-    let links = links.unwrap_or_default();
-    if links.is_empty() {
-        return Err(src.error(
-            section_span,
-            "links",
-            "the robot needs at least one [[links]] entry",
-        ));
-    }
-    if links.len() > MAX_JOINTS {
-        return Err(src.error(
-            Some(links[MAX_JOINTS].span()),
-            "links",
-            format!(
-                "at most {MAX_JOINTS} joints are supported, got {}",
-                links.len()
-            ),
-        ));
-    }
-    let mut chain = Vec::with_capacity(links.len());
-    for (i, link) in links.iter().enumerate() {
-        let key = |field: &str| format!("links[{i}].{field} (joint {})", i + 1);
-        let l = link.get_ref();
-        chain.push(Link {
-            alpha: src.finite(&l.alpha, &key("alpha"))?,
-            a: src.finite(&l.a, &key("a"))?,
-            d: src.finite(&l.d, &key("d"))?,
-            offset: match &l.offset {
-                Some(o) => src.finite(o, &key("offset"))?,
-                None => 0.0,
-            },
-            limits: match &l.limits {
-                Some(lim) => src.limits(lim, &key("limits"))?,
-                None => DEFAULT_LIMITS,
-            },
-        });
-    }
-    let dof = chain.len();
-    let mut bodies = Vec::new();
-    for (i, cylinder) in cylinders.unwrap_or_default().iter().enumerate() {
-        let key = |field: &str| format!("cylinders[{i}].{field} (cylinder {i})");
-        let c = cylinder.get_ref();
-        let frame = *c.frame.get_ref();
-        if frame < 1 || frame as usize > dof {
-            return Err(src.at(
-                &c.frame,
-                &key("frame"),
-                format!("frame {frame} is outside 1..{dof}"),
-            ));
-        }
-        let from = src.finite(&c.from, &key("from"))?;
-        let to = src.finite(&c.to, &key("to"))?;
-        if from >= to {
-            return Err(src.at(
-                &c.to,
-                &key("to"),
-                format!("`from` ({}) must be < `to` ({})", shown(from), shown(to)),
-            ));
-        }
-        bodies.push(LinkCylinder {
-            frame: frame as usize,
-            axis: c.axis,
-            from,
-            to,
-            radius: src.positive(&c.radius, &key("radius"))?,
-        });
-    }
-    Ok(Robot {
-        name: name.unwrap_or_else(|| "robot".to_string()),
-        convention: convention.unwrap_or_default(),
-        base: base_pose,
-        links: chain,
-        cylinders: bodies,
-    })
+pub fn robot_from_file(src: &Source, file: &RobotFile) -> Result<Robot, SceneError> {
+    robot_from_keys(src, &file.keys())
 }
 
 /// Resolves `[robot] file = ...` to the file's name and text.
@@ -239,36 +200,28 @@ fn robot_from_section(
         (Some(file), true) => {
             return Err(src.at(
                 file,
-                "robot.file",
+                Field::RobotFile,
                 "give either `file` or the robot's keys inline, not both",
             ));
         }
         (Some(file), false) => {
             let (name, text) =
-                resolve(file.get_ref()).map_err(|e| src.at(file, "robot.file", e))?;
+                resolve(file.get_ref()).map_err(|e| src.at(file, Field::RobotFile, e))?;
             let robot_src = Source {
                 name: &name,
                 text: &text,
             };
             let parsed: RobotFile = toml::from_str(&text).map_err(|e| robot_src.toml_error(&e))?;
-            robot_from_file(&robot_src, parsed)?
+            robot_from_file(&robot_src, &parsed)?
         }
-        (None, true) => build_robot(
-            src,
-            s.name.clone(),
-            s.convention,
-            s.base.clone(),
-            s.links.clone(),
-            s.cylinders.clone(),
-            Some(section.span()),
-        )?,
+        (None, true) => robot_from_keys(src, &s.keys(section.span()))?,
         (None, false) => builtin.clone(),
     };
     if let Some(limits) = &s.limits {
         if limits.get_ref().len() != robot.dof() {
             return Err(src.at(
                 limits,
-                "robot.limits",
+                Field::RobotLimits,
                 format!(
                     "has {} entries, the robot has {} joints",
                     limits.get_ref().len(),
@@ -282,7 +235,9 @@ fn robot_from_section(
             .zip(robot.links.iter_mut())
             .enumerate()
         {
-            link.limits = src.limits(lim, &format!("robot.limits[{i}] (joint {})", i + 1))?;
+            check_limits(*lim.get_ref())
+                .map_err(|e| src.at(lim, Field::RobotLimit(i), e.message))?;
+            link.limits = *lim.get_ref();
         }
     }
     Ok(robot)
@@ -291,14 +246,14 @@ fn robot_from_section(
 fn joint_vector(
     src: &Source,
     value: &Spanned<Vec<f64>>,
-    key: &str,
+    field: Field,
     robot: &Robot,
 ) -> Result<Vec<f64>, SceneError> {
     let q = value.get_ref();
     if q.len() != robot.dof() {
         return Err(src.at(
             value,
-            key,
+            field,
             format!(
                 "has {} values, the robot has {} joints",
                 q.len(),
@@ -310,7 +265,7 @@ fn joint_vector(
         if !v.is_finite() {
             return Err(src.at(
                 value,
-                key,
+                field,
                 format!("joint {} is {v}, not a finite number", j + 1),
             ));
         }
@@ -318,7 +273,7 @@ fn joint_vector(
         if *v < lo || *v > hi {
             return Err(src.at(
                 value,
-                key,
+                field,
                 format!(
                     "joint {} = {} is outside its limits [{}, {}]",
                     j + 1,
@@ -333,11 +288,18 @@ fn joint_vector(
 }
 
 fn obstacle(src: &Source, index: usize, o: &ObstacleFile) -> Result<Ball, SceneError> {
-    let key = |field: &str| format!("obstacles[{index}].{field} (obstacle {index})");
-    Ok(Ball {
-        center: src.finite_all(&o.center, &key("center"))?,
-        radius: src.positive(&o.radius, &key("radius"))?,
-    })
+    let ball = Ball {
+        center: *o.center.get_ref(),
+        radius: *o.radius.get_ref(),
+    };
+    check_obstacle(&ball).map_err(|e| {
+        let span = match e.field {
+            ObstacleField::Center => o.center.span(),
+            ObstacleField::Radius => o.radius.span(),
+        };
+        src.place(Some(span), e.within(|f| Field::Obstacle(index, f)))
+    })?;
+    Ok(ball)
 }
 
 fn goal(
@@ -354,19 +316,19 @@ fn goal(
     if given != 1 {
         return Err(src.at(
             g,
-            "goal",
+            Field::Goal,
             format!("give exactly one of `q`, `target` or `pose` (got {given})"),
         ));
     }
     if let Some(q) = &v.q {
-        return Ok(Goal::Joints(joint_vector(src, q, "goal.q", robot)?));
+        return Ok(Goal::Joints(joint_vector(src, q, Field::GoalQ, robot)?));
     }
     if let Some(t) = &v.target {
         let index = *t.get_ref();
         if index < 0 || index as usize >= obstacles {
             return Err(src.at(
                 t,
-                "goal.target",
+                Field::GoalTarget,
                 format!("obstacle {index} does not exist (the scene has {obstacles}, 0-based)"),
             ));
         }
@@ -383,7 +345,7 @@ fn goal(
     if flat.iter().any(|x| !x.is_finite()) {
         return Err(src.at(
             pose,
-            "goal.pose",
+            Field::GoalPose,
             "position and rotation must be finite numbers",
         ));
     }
@@ -396,7 +358,7 @@ fn goal(
     if !orthonormal {
         return Err(src.at(
             pose,
-            "goal.pose.rotation",
+            Field::GoalRotation,
             "is not a rotation matrix (orthonormal, det = +1)",
         ));
     }
@@ -411,28 +373,28 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
     let Some(p) = p else {
         return Ok(config);
     };
+    let key = Field::Planner;
+    // Steps and extensions are angles, written in degrees.
+    let max_degrees = MAX_ANGLE.to_degrees();
     if let Some(a) = &p.algorithm {
         config.algorithm = a
             .get_ref()
             .parse::<Algorithm>()
-            .map_err(|e| src.at(a, "planner.algorithm", e))?;
+            .map_err(|e| src.at(a, key(PlannerField::Algorithm), e))?;
     }
     if let Some(s) = &p.step_deg {
-        config.step = src.positive(s, "planner.step_deg")?.to_radians();
+        let step = src.number(s, key(PlannerField::StepDeg), |v| positive(v, max_degrees))?;
+        config.step = step.to_radians();
     }
     if let Some(k) = &p.kp {
-        let kp = src.finite(k, "planner.kp")?;
-        if kp < 0.0 {
-            return Err(src.at(k, "planner.kp", format!("must be >= 0, got {}", shown(kp))));
-        }
-        config.kp = kp;
+        config.kp = src.number(k, key(PlannerField::Kp), |v| not_negative(v, MAX_RATE))?;
     }
     if let Some(m) = &p.max_iterations {
         let v = *m.get_ref();
         if v < 1 || v as u64 > MAX_ITERATIONS {
             return Err(src.at(
                 m,
-                "planner.max_iterations",
+                key(PlannerField::MaxIterations),
                 format!("must be in 1..={MAX_ITERATIONS}, got {v}"),
             ));
         }
@@ -441,26 +403,30 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
     if let Some(s) = &p.seed {
         let v = *s.get_ref();
         if v < 0 {
-            return Err(src.at(s, "planner.seed", format!("must be >= 0, got {v}")));
+            return Err(src.at(s, key(PlannerField::Seed), format!("must be >= 0, got {v}")));
         }
         config.seed = v as u64;
     }
     if let Some(b) = &p.goal_bias {
-        let v = src.finite(b, "planner.goal_bias")?;
-        if !(0.0..=1.0).contains(&v) {
-            return Err(src.at(
-                b,
-                "planner.goal_bias",
-                format!("must be in [0, 1], got {}", shown(v)),
-            ));
-        }
-        config.goal_bias = Some(v);
+        let bias = src.number(b, key(PlannerField::GoalBias), |v| {
+            let v = finite(v)?;
+            if (0.0..=1.0).contains(&v) {
+                Ok(v)
+            } else {
+                Err(format!("must be in [0, 1], got {}", shown(v)))
+            }
+        })?;
+        config.goal_bias = Some(bias);
     }
     if let Some(r) = &p.range_deg {
-        config.range = src.positive(r, "planner.range_deg")?.to_radians();
+        let range = src.number(r, key(PlannerField::RangeDeg), |v| positive(v, max_degrees))?;
+        config.range = range.to_radians();
     }
     if let Some(t) = &p.time_budget_ms {
-        config.time_budget_ms = Some(src.positive(t, "planner.time_budget_ms")?);
+        let budget = src.number(t, key(PlannerField::TimeBudgetMs), |v| {
+            positive(v, MAX_DURATION * 1e3)
+        })?;
+        config.time_budget_ms = Some(budget);
     }
     Ok(config)
 }
@@ -470,28 +436,27 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
     let Some(t) = t else {
         return Ok(settings);
     };
+    let key = Field::Trajectory;
     if let Some(m) = &t.method {
         settings.method = m
             .get_ref()
             .parse::<crate::traj::Method>()
-            .map_err(|e| src.at(m, "trajectory.method", e))?;
+            .map_err(|e| src.at(m, key(TrajectoryField::Method), e))?;
     }
     if let Some(dt) = &t.dt {
-        let v = src.positive(dt, "trajectory.dt")?;
-        if v < super::MIN_DT {
-            return Err(src.at(
-                dt,
-                "trajectory.dt",
-                format!("must be >= {} s, got {}", super::MIN_DT, shown(v)),
-            ));
-        }
-        settings.dt = v;
+        settings.dt = src.number(dt, key(TrajectoryField::Dt), |v| {
+            let v = positive(v, MAX_DURATION)?;
+            if v < super::MIN_DT {
+                return Err(format!("must be >= {} s, got {}", super::MIN_DT, shown(v)));
+            }
+            Ok(v)
+        })?;
     }
     if let Some(v) = &t.v_max {
-        settings.v_max = src.positive(v, "trajectory.v_max")?;
+        settings.v_max = src.number(v, key(TrajectoryField::VMax), |v| positive(v, MAX_RATE))?;
     }
     if let Some(a) = &t.a_max {
-        settings.a_max = src.positive(a, "trajectory.a_max")?;
+        settings.a_max = src.number(a, key(TrajectoryField::AMax), |v| positive(v, MAX_RATE))?;
     }
     Ok(settings)
 }
@@ -508,19 +473,13 @@ pub fn scene_from_file(
         None => builtin_robot.clone(),
     };
     let clearance = match &file.clearance {
-        Some(c) => {
-            let v = src.finite(c, "clearance")?;
-            if v < 0.0 {
-                return Err(src.at(c, "clearance", format!("must be >= 0, got {}", shown(v))));
-            }
-            v
-        }
+        Some(c) => src.number(c, Field::Clearance, |v| not_negative(v, MAX_LENGTH))?,
         None => super::DEFAULT_CLEARANCE,
     };
     if file.obstacles.len() > MAX_OBSTACLES {
         return Err(src.at(
             &file.obstacles[MAX_OBSTACLES],
-            "obstacles",
+            Field::Obstacles,
             format!(
                 "at most {MAX_OBSTACLES} obstacles are supported, got {}",
                 file.obstacles.len()
@@ -534,14 +493,16 @@ pub fn scene_from_file(
         .map(|(i, o)| obstacle(src, i, o.get_ref()))
         .collect::<Result<Vec<_>, _>>()?;
     let start = match &file.start {
-        Some(s) => joint_vector(src, &s.get_ref().q, "start.q", &robot)?,
+        Some(s) => joint_vector(src, &s.get_ref().q, Field::StartQ, &robot)?,
         None => {
             let zero = vec![0.0; robot.dof()];
             if !robot.within_limits(&zero) {
-                return Err(src.error(
+                return Err(src.place(
                     None,
-                    "start",
-                    "missing, and the zero configuration is outside the limits",
+                    FieldError::new(
+                        Field::Start,
+                        "missing, and the zero configuration is outside the limits",
+                    ),
                 ));
             }
             zero
@@ -561,14 +522,4 @@ pub fn scene_from_file(
         planner: planner(src, file.planner.as_ref())?,
         trajectory: trajectory(src, file.trajectory.as_ref())?,
     })
-}
-
-/// A number for a message: as Display writes it, but in exponent notation where Display would
-/// spell out hundreds of digits (1e300) or leading zeros (1e-300).
-fn shown(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
 }

@@ -20,6 +20,7 @@ mod timing;
 
 use serde::{Deserialize, Serialize};
 
+use crate::names::spelled;
 pub use bspline::{BSpline, BSplineDegree};
 pub use cartesian::{
     CartesianPath, CartesianSample, MoveLOptions, Squad, TimeLaw, move_l, move_l_duration, slerp,
@@ -141,8 +142,7 @@ impl EndConditions {
 }
 
 /// The joint-space interpolation methods named in the scene and request files.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     /// [`min_jerk`]: quintic pieces, C4, closed form.
     MinJerk,
@@ -152,18 +152,17 @@ pub enum Method {
     BSpline,
 }
 
+spelled!(
+    Method,
+    "method",
+    [
+        MinJerk = "min-jerk",
+        MinSnap = "min-snap",
+        BSpline = "b-spline"
+    ]
+);
+
 impl Method {
-    pub const ALL: [Method; 3] = [Method::MinJerk, Method::MinSnap, Method::BSpline];
-
-    /// The name used in scene and request files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::MinJerk => "min-jerk",
-            Method::MinSnap => "min-snap",
-            Method::BSpline => "b-spline",
-        }
-    }
-
     /// Builds the trajectory through `waypoints` with this method and no joint limits.
     pub fn build<W: AsRef<[f64]>>(
         self,
@@ -179,17 +178,6 @@ impl Method {
                     .to_piecewise()
             }
         }
-    }
-}
-
-impl std::str::FromStr for Method {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("unknown method `{s}`, expected min-jerk, min-snap or b-spline"))
     }
 }
 
@@ -309,10 +297,7 @@ mod tests {
     }
 
     #[test]
-    fn method_names_follow_the_contract() {
-        let m: Vec<Method> =
-            serde_json::from_str(r#"["min-jerk","min-snap","b-spline"]"#).expect("method names");
-        assert_eq!(m, [Method::MinJerk, Method::MinSnap, Method::BSpline]);
+    fn end_condition_keys_follow_the_contract() {
         let e: EndConditions =
             serde_json::from_str(r#"{"start_velocity":[1.0],"end_acceleration":[2.0]}"#)
                 .expect("end conditions");

@@ -1,14 +1,14 @@
 //! The robot: DH table, base and collision cylinders. Cells are edited as text so a bad value
 //! can be flagged where it was typed; the scene keeps the last valid robot meanwhile. Validity
-//! is the scene file's own: the table is checked by `parse_robot`, as a saved file would be.
+//! is the scene file's own: the edited robot is checked by `check_robot`, the rules a saved
+//! file is read with, and the field it names is the cell flagged.
 
 use egui::{ComboBox, DragValue, Grid, RichText, TextEdit, Ui};
 
 use super::{ERROR_COLOR, fmt_num, named_button};
-use crate::app::files::robot_table;
 use crate::app::state::Model;
 use crate::robot::{Axis, Convention, Link, LinkCylinder, Robot, pose_from_rpy};
-use crate::scene::parse_robot;
+use crate::scene::{BaseField, CylinderField, LinkField, RobotField, check_robot};
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Unit {
@@ -73,9 +73,10 @@ impl Cell {
 /// Which cell a problem belongs to.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Spot {
+    /// x, y, z, roll, pitch, yaw.
     Base(usize),
-    Link(usize, usize),
-    Cylinder(usize, usize),
+    Link(usize, LinkField),
+    Cylinder(usize, CylinderField),
 }
 
 struct Problem {
@@ -83,15 +84,20 @@ struct Problem {
     message: String,
 }
 
-const LINK_FIELDS: [(&str, &str, Unit); 6] = [
-    ("alpha", "α°", Unit::Degree),
-    ("a", "a m", Unit::Metre),
-    ("d", "d m", Unit::Metre),
-    ("offset", "θ₀°", Unit::Degree),
-    ("min", "min°", Unit::Degree),
-    ("max", "max°", Unit::Degree),
+/// The DH table's columns: field, accessible name, header, unit.
+const LINK_FIELDS: [(LinkField, &str, &str, Unit); 6] = [
+    (LinkField::Alpha, "alpha", "α°", Unit::Degree),
+    (LinkField::A, "a", "a m", Unit::Metre),
+    (LinkField::D, "d", "d m", Unit::Metre),
+    (LinkField::Offset, "offset", "θ₀°", Unit::Degree),
+    (LinkField::LimitLo, "min", "min°", Unit::Degree),
+    (LinkField::LimitHi, "max", "max°", Unit::Degree),
 ];
-const CYLINDER_FIELDS: [&str; 3] = ["from", "to", "radius"];
+const CYLINDER_FIELDS: [(CylinderField, &str); 3] = [
+    (CylinderField::From, "from"),
+    (CylinderField::To, "to"),
+    (CylinderField::Radius, "radius"),
+];
 const BASE_FIELDS: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
 
 struct CylinderRow {
@@ -134,7 +140,7 @@ impl RobotEditor {
                 .iter()
                 .map(|l| {
                     let v = [l.alpha, l.a, l.d, l.offset, l.limits[0], l.limits[1]];
-                    std::array::from_fn(|f| Cell::new(v[f], LINK_FIELDS[f].2))
+                    std::array::from_fn(|f| Cell::new(v[f], LINK_FIELDS[f].3))
                 })
                 .collect(),
             cylinders: robot
@@ -156,15 +162,17 @@ impl RobotEditor {
         }
         let flagged = self.problem.as_ref().and_then(|p| p.spot);
         let mut changed = false;
+        // The cell typed into this frame, for a problem between two cells.
+        let mut edited = None;
 
         ui.horizontal(|ui| {
             let label = ui.label("Convention");
             let before = self.convention;
             ComboBox::from_id_salt("convention")
-                .selected_text(convention_name(self.convention))
+                .selected_text(convention_label(self.convention))
                 .show_ui(ui, |ui| {
-                    for c in [Convention::Modified, Convention::Standard] {
-                        ui.selectable_value(&mut self.convention, c, convention_name(c));
+                    for c in Convention::ALL {
+                        ui.selectable_value(&mut self.convention, c, convention_label(c));
                     }
                 })
                 .response
@@ -180,7 +188,10 @@ impl RobotEditor {
             ui.end_row();
             for (i, cell) in self.base.iter_mut().enumerate() {
                 let name = format!("base {}", BASE_FIELDS[i]);
-                changed |= cell.show(ui, &name, flagged == Some(Spot::Base(i)));
+                let spot = Spot::Base(i);
+                if cell.show(ui, &name, flagged == Some(spot)) {
+                    (changed, edited) = (true, Some(spot));
+                }
             }
             ui.end_row();
         });
@@ -191,15 +202,18 @@ impl RobotEditor {
             .spacing([4.0, 2.0])
             .show(ui, |ui| {
                 ui.label("");
-                for (_, header, _) in LINK_FIELDS {
+                for (_, _, header, _) in LINK_FIELDS {
                     ui.label(RichText::new(header).strong());
                 }
                 ui.end_row();
                 for (i, row) in self.links.iter_mut().enumerate() {
                     ui.label(format!("{}", i + 1));
-                    for (f, cell) in row.iter_mut().enumerate() {
-                        let name = format!("joint {} {}", i + 1, LINK_FIELDS[f].0);
-                        changed |= cell.show(ui, &name, flagged == Some(Spot::Link(i, f)));
+                    for ((field, label, _, _), cell) in LINK_FIELDS.iter().zip(row.iter_mut()) {
+                        let name = format!("joint {} {label}", i + 1);
+                        let spot = Spot::Link(i, *field);
+                        if cell.show(ui, &name, flagged == Some(spot)) {
+                            (changed, edited) = (true, Some(spot));
+                        }
                     }
                     ui.end_row();
                 }
@@ -224,18 +238,21 @@ impl RobotEditor {
                         .accessible_name(format!("cylinder {i} frame"));
                     ComboBox::from_id_salt(("cylinder axis", i))
                         .width(34.0)
-                        .selected_text(axis_name(row.axis))
+                        .selected_text(row.axis.name())
                         .show_ui(ui, |ui| {
-                            for a in [Axis::X, Axis::Y, Axis::Z] {
-                                ui.selectable_value(&mut row.axis, a, axis_name(a));
+                            for a in Axis::ALL {
+                                ui.selectable_value(&mut row.axis, a, a.name());
                             }
                         })
                         .response
                         .accessible_name(format!("cylinder {i} axis"));
                     changed |= before != (row.frame, row.axis);
-                    for (f, cell) in row.cells.iter_mut().enumerate() {
-                        let name = format!("cylinder {i} {}", CYLINDER_FIELDS[f]);
-                        changed |= cell.show(ui, &name, flagged == Some(Spot::Cylinder(i, f)));
+                    for ((field, label), cell) in CYLINDER_FIELDS.iter().zip(row.cells.iter_mut()) {
+                        let name = format!("cylinder {i} {label}");
+                        let spot = Spot::Cylinder(i, *field);
+                        if cell.show(ui, &name, flagged == Some(spot)) {
+                            (changed, edited) = (true, Some(spot));
+                        }
                     }
                     if named_button(ui, "×", &format!("remove cylinder {i}")).clicked() {
                         remove = Some(i);
@@ -257,7 +274,7 @@ impl RobotEditor {
         }
 
         if changed {
-            self.problem = self.apply(model).err();
+            self.problem = self.apply(model, edited).err();
         }
         if let Some(problem) = &self.problem {
             ui.colored_label(
@@ -268,7 +285,7 @@ impl RobotEditor {
     }
 
     /// Builds the robot from the cells and installs it if the scene file rules accept it.
-    fn apply(&self, model: &mut Model) -> Result<(), Problem> {
+    fn apply(&self, model: &mut Model, edited: Option<Spot>) -> Result<(), Problem> {
         let value = |cell: &Cell, spot: Spot| {
             cell.value.ok_or_else(|| Problem {
                 spot: Some(spot),
@@ -283,7 +300,7 @@ impl RobotEditor {
         for (i, row) in self.links.iter().enumerate() {
             let mut v = [0.0; 6];
             for (f, cell) in row.iter().enumerate() {
-                v[f] = value(cell, Spot::Link(i, f))?;
+                v[f] = value(cell, Spot::Link(i, LINK_FIELDS[f].0))?;
             }
             links.push(Link {
                 alpha: v[0],
@@ -297,7 +314,7 @@ impl RobotEditor {
         for (i, row) in self.cylinders.iter().enumerate() {
             let mut v = [0.0; 3];
             for (f, cell) in row.cells.iter().enumerate() {
-                v[f] = value(cell, Spot::Cylinder(i, f))?;
+                v[f] = value(cell, Spot::Cylinder(i, CYLINDER_FIELDS[f].0))?;
             }
             cylinders.push(LinkCylinder {
                 frame: row.frame,
@@ -314,50 +331,45 @@ impl RobotEditor {
             links,
             cylinders,
         };
-        let text = toml::to_string(&robot_table(&robot)).map_err(|e| Problem {
-            spot: None,
+        check_robot(&robot).map_err(|e| Problem {
+            spot: self.spot_of(e.field, edited),
             message: e.to_string(),
-        })?;
-        parse_robot(&text, "robot").map_err(|e| Problem {
-            spot: spot_of(&e.key),
-            message: format!("{}: {}", e.key, e.message),
         })?;
         model.set_robot(robot).map_err(|message| Problem {
             spot: None,
             message,
         })
     }
-}
 
-/// The cell a validation key such as `links[2].limits (joint 3)` names.
-fn spot_of(key: &str) -> Option<Spot> {
-    let (list, rest) = key.split_once('[')?;
-    let (index, rest) = rest.split_once("].")?;
-    let index: usize = index.parse().ok()?;
-    let field = rest.split_whitespace().next()?;
-    match list {
-        "links" => {
-            let f = match field {
-                "limits" => 4,
-                other => LINK_FIELDS.iter().position(|(n, _, _)| *n == other)?,
-            };
-            Some(Spot::Link(index, f))
+    /// The cell a robot problem belongs to; of two cells out of order, the one just edited.
+    fn spot_of(&self, field: RobotField, edited: Option<Spot>) -> Option<Spot> {
+        let either = |pair: [Spot; 2]| edited.filter(|e| pair.contains(e)).unwrap_or(pair[1]);
+        match field {
+            RobotField::Base(BaseField::Translation(k)) => Some(Spot::Base(k)),
+            // The pose has no angles to name: the angle cell that made it not finite.
+            RobotField::Base(BaseField::Rotation) => (3..6)
+                .find(|&k| !self.base[k].value.is_some_and(f64::is_finite))
+                .map(Spot::Base),
+            // Neither is typed: the table keeps its rows and frames are picked within the chain.
+            RobotField::Links | RobotField::Cylinder(_, CylinderField::Frame) => None,
+            RobotField::Link(i, LinkField::Limits) => Some(either([
+                Spot::Link(i, LinkField::LimitLo),
+                Spot::Link(i, LinkField::LimitHi),
+            ])),
+            RobotField::Link(i, field) => Some(Spot::Link(i, field)),
+            RobotField::Cylinder(i, CylinderField::FromTo) => Some(either([
+                Spot::Cylinder(i, CylinderField::From),
+                Spot::Cylinder(i, CylinderField::To),
+            ])),
+            RobotField::Cylinder(i, field) => Some(Spot::Cylinder(i, field)),
         }
-        "cylinders" => Some(Spot::Cylinder(
-            index,
-            CYLINDER_FIELDS.iter().position(|n| *n == field)?,
-        )),
-        _ => None,
     }
 }
 
-fn convention_name(c: Convention) -> &'static str {
-    match c {
-        Convention::Modified => "modified (Craig)",
-        Convention::Standard => "standard",
+/// The convention as the combo box shows it: its file name, and whose it is.
+fn convention_label(convention: Convention) -> String {
+    match convention {
+        Convention::Modified => format!("{convention} (Craig)"),
+        Convention::Standard => convention.to_string(),
     }
-}
-
-fn axis_name(a: Axis) -> &'static str {
-    ["x", "y", "z"][a.index()]
 }

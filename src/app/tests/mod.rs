@@ -268,30 +268,6 @@ fn window_snapshot() {
 }
 
 #[test]
-fn saved_toml_reads_back_for_every_goal_kind() {
-    let mut scene = seed();
-    scene.planner.step = 0.37_f64.to_radians();
-    scene.planner.goal_bias = Some(0.1);
-    for goal in [
-        None,
-        Some(Goal::Joints(vec![0.1, -0.2, 0.3, 0.0, 0.5, -0.6])),
-        Some(Goal::Pose(crate::robot::touch_pose([0.5, 0.1, 0.6]))),
-        Some(Goal::Target(4)),
-    ] {
-        scene.goal = goal;
-        let text = super::files::scene_toml(&scene).expect("encodes");
-        let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
-        assert_eq!(back, scene, "{text}");
-    }
-    // No obstacles at all.
-    scene.goal = None;
-    scene.obstacles.clear();
-    let text = super::files::scene_toml(&scene).expect("encodes");
-    let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
-    assert_eq!(back, scene, "{text}");
-}
-
-#[test]
 fn the_json_export_describes_the_plan_as_planned() {
     let dir = temp_dir("export-json");
     let path = dir.join("planned.toml");

@@ -16,9 +16,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::harness;
 use crate::app::ArmvizApp;
-use crate::app::files::scene_toml;
 use crate::robot::{Robot, pose_from_rpy};
-use crate::scene::Scene;
+use crate::scene::{Scene, scene_toml};
 
 /// Edits per sequence, and the sequences' seeds (each on a fresh window).
 const EDITS: usize = 300;

@@ -1,0 +1,225 @@
+//! Scenes back into the TOML that `Scene::parse` reads, through the reader's own shapes
+//! (`file.rs`), so that every key is spelled once. The robot is written inline: the file
+//! stands alone.
+
+use super::file::{
+    BaseFile, CylinderFile, GoalFile, LinkFile, ObstacleFile, PlannerFile, PoseFile, RobotSection,
+    SceneFile, StartFile, TrajectoryFile, unspanned,
+};
+use super::{Goal, Scene, TrajectorySettings};
+use crate::plan::PlannerConfig;
+use crate::robot::Robot;
+
+/// Degrees that convert back to exactly `rad`, so a saved `_deg` key reloads bit for bit.
+fn exact_degrees(rad: f64) -> f64 {
+    let d = rad.to_degrees();
+    [d, d.next_up(), d.next_down()]
+        .into_iter()
+        .find(|c| c.to_radians() == rad)
+        .unwrap_or(d)
+}
+
+fn robot_section(robot: &Robot) -> RobotSection {
+    let (roll, pitch, yaw) = robot.base.rotation.euler_angles();
+    let t = robot.base.translation.vector;
+    let links = robot
+        .links
+        .iter()
+        .map(|l| {
+            unspanned(LinkFile {
+                alpha: unspanned(l.alpha),
+                a: unspanned(l.a),
+                d: unspanned(l.d),
+                offset: Some(unspanned(l.offset)),
+                limits: Some(unspanned(l.limits)),
+            })
+        })
+        .collect();
+    let cylinders = robot
+        .cylinders
+        .iter()
+        .map(|c| {
+            unspanned(CylinderFile {
+                frame: unspanned(c.frame as i64),
+                axis: c.axis,
+                from: unspanned(c.from),
+                to: unspanned(c.to),
+                radius: unspanned(c.radius),
+            })
+        })
+        .collect();
+    RobotSection {
+        file: None,
+        limits: None,
+        name: Some(robot.name.clone()),
+        convention: Some(robot.convention),
+        base: Some(unspanned(BaseFile {
+            translation: [t.x, t.y, t.z],
+            rpy: [roll, pitch, yaw],
+        })),
+        links: Some(links),
+        cylinders: Some(cylinders),
+    }
+}
+
+fn goal_file(goal: &Goal) -> GoalFile {
+    match goal {
+        Goal::Joints(q) => GoalFile {
+            q: Some(unspanned(q.clone())),
+            ..GoalFile::default()
+        },
+        Goal::Target(k) => GoalFile {
+            target: Some(unspanned(*k as i64)),
+            ..GoalFile::default()
+        },
+        Goal::Pose(pose) => {
+            let t = pose.translation.vector;
+            let m = pose.rotation.matrix();
+            GoalFile {
+                pose: Some(unspanned(PoseFile {
+                    position: [t.x, t.y, t.z],
+                    rotation: std::array::from_fn(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
+                })),
+                ..GoalFile::default()
+            }
+        }
+    }
+}
+
+fn planner_file(p: &PlannerConfig) -> PlannerFile {
+    PlannerFile {
+        algorithm: Some(unspanned(p.algorithm.name().to_string())),
+        step_deg: Some(unspanned(exact_degrees(p.step))),
+        kp: Some(unspanned(p.kp)),
+        max_iterations: Some(unspanned(p.max_iterations as i64)),
+        seed: Some(unspanned(p.seed as i64)),
+        goal_bias: p.goal_bias.map(unspanned),
+        range_deg: Some(unspanned(exact_degrees(p.range))),
+        time_budget_ms: p.time_budget_ms.map(unspanned),
+    }
+}
+
+fn trajectory_file(t: &TrajectorySettings) -> TrajectoryFile {
+    TrajectoryFile {
+        method: Some(unspanned(t.method.name().to_string())),
+        dt: Some(unspanned(t.dt)),
+        v_max: Some(unspanned(t.v_max)),
+        a_max: Some(unspanned(t.a_max)),
+    }
+}
+
+/// The scene as TOML that `Scene::parse` (and so `armviz plan`) reads back to an equal scene,
+/// sections in the order of the README's example.
+pub fn scene_toml(scene: &Scene) -> Result<String, String> {
+    let file = SceneFile {
+        name: Some(scene.name.clone()),
+        clearance: Some(unspanned(scene.clearance)),
+        robot: Some(unspanned(robot_section(&scene.robot))),
+        obstacles: scene
+            .obstacles
+            .iter()
+            .map(|b| {
+                unspanned(ObstacleFile {
+                    center: unspanned(b.center),
+                    radius: unspanned(b.radius),
+                })
+            })
+            .collect(),
+        start: Some(unspanned(StartFile {
+            q: unspanned(scene.start.clone()),
+        })),
+        goal: scene.goal.as_ref().map(|g| unspanned(goal_file(g))),
+        planner: Some(planner_file(&scene.planner)),
+        trajectory: Some(trajectory_file(&scene.trajectory)),
+    };
+    let text = toml::to_string(&file).map_err(|e| format!("cannot encode the scene: {e}"))?;
+    Ok(format!("# Written by armviz.\n{text}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::Algorithm;
+    use crate::robot::{Convention, touch_pose};
+    use crate::scene::builtin_scene;
+    use crate::traj::Method;
+
+    fn reads_back(scene: &Scene) {
+        let text = scene_toml(scene).expect("encodes");
+        let back = Scene::parse(&text, "saved.toml", None).expect("reads back");
+        assert_eq!(&back, scene, "{text}");
+    }
+
+    #[test]
+    fn saved_scenes_read_back_equal_for_every_goal_kind() {
+        let mut scene = builtin_scene("seed").expect("built in");
+        scene.planner.step = 0.37_f64.to_radians();
+        scene.planner.goal_bias = Some(0.1);
+        scene.planner.time_budget_ms = Some(20_000.0);
+        scene.planner.algorithm = Algorithm::RrtStar;
+        scene.trajectory.method = Method::BSpline;
+        for goal in [
+            None,
+            Some(Goal::Joints(vec![0.1, -0.2, 0.3, 0.0, 0.5, -0.6])),
+            Some(Goal::Pose(touch_pose([0.5, 0.1, 0.6]))),
+            Some(Goal::Target(4)),
+        ] {
+            scene.goal = goal;
+            reads_back(&scene);
+        }
+    }
+
+    #[test]
+    fn empty_lists_and_the_other_convention_read_back() {
+        let mut scene = builtin_scene("seed").expect("built in");
+        scene.goal = None;
+        scene.obstacles.clear();
+        scene.robot.cylinders.clear();
+        scene.robot.convention = Convention::Standard;
+        reads_back(&scene);
+    }
+
+    #[test]
+    fn degrees_are_written_to_reload_exactly() {
+        for deg in [0.2, 0.37, 45.0, 1e-3, 179.9] {
+            let rad = f64::to_radians(deg);
+            assert_eq!(exact_degrees(rad).to_radians(), rad, "{deg}");
+        }
+    }
+
+    #[test]
+    fn sections_keep_the_readmes_order() {
+        let text = scene_toml(&builtin_scene("seed").expect("built in")).expect("encodes");
+        let headers: Vec<&str> = text
+            .lines()
+            .filter(|l| {
+                l.starts_with('[') && !l.starts_with("[[robot") && !l.starts_with("[robot.")
+            })
+            .fold(Vec::new(), |mut seen, l| {
+                if seen.last() != Some(&l) {
+                    seen.push(l);
+                }
+                seen
+            });
+        assert_eq!(
+            headers,
+            [
+                "[robot]",
+                "[[obstacles]]",
+                "[start]",
+                "[goal]",
+                "[planner]",
+                "[trajectory]"
+            ],
+            "{text}"
+        );
+        assert!(
+            text.starts_with("# Written by armviz.\nname = \"seed\"\nclearance = 0.01\n"),
+            "{text}"
+        );
+        assert!(text.contains("convention = \"modified\"\n"), "{text}");
+        assert!(text.contains("axis = \"z\"\n"), "{text}");
+        assert!(text.contains("algorithm = \"rrt\"\n"), "{text}");
+        assert!(text.contains("method = \"min-jerk\"\n"), "{text}");
+    }
+}
