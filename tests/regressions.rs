@@ -269,6 +269,42 @@ fn huge_and_tiny_numbers_are_written_in_exponent_notation() {
     assert!(message.contains("must be > 0, got -0.25"), "{message}");
 }
 
+/// A 20 s RRT* budget was refused (`planner.time_budget_ms: 20000 is out of range (|x| <=
+/// 10000)`): every positive number shared the 10⁴ m bound of lengths. Durations now have their
+/// own (a day), as angles, rates and lengths have theirs.
+#[test]
+fn a_twenty_second_time_budget_loads() {
+    use armviz::scene::{Scene, builtin_scene_text};
+    let seed = builtin_scene_text("seed").expect("built in");
+    let with_budget = |ms: &str| {
+        let text = seed.replacen(
+            "seed = 1\n",
+            &format!("seed = 1\ntime_budget_ms = {ms}\n"),
+            1,
+        );
+        assert_ne!(text, seed, "the seed scene has `seed = 1`");
+        Scene::parse(&text, "budget.toml", None)
+    };
+    let scene = with_budget("20000").expect("a 20 s budget is valid");
+    assert_eq!(scene.planner.time_budget_ms, Some(20_000.0));
+    let day = with_budget("86400000").expect("a day is the longest budget");
+    assert_eq!(day.planner.time_budget_ms, Some(86_400_000.0));
+    let message = with_budget("1e9").expect_err("past a day").to_string();
+    assert!(
+        message.contains("budget.toml:33: planner.time_budget_ms: 1000000000 is out of range"),
+        "{message}"
+    );
+    // Lengths keep theirs.
+    let text = seed.replacen("clearance = 0.01", "clearance = 20000", 1);
+    let message = Scene::parse(&text, "far.toml", None)
+        .expect_err("a 20 km clearance")
+        .to_string();
+    assert!(
+        message.contains("far.toml:4: clearance: 20000 is out of range (|x| <= 10000)"),
+        "{message}"
+    );
+}
+
 /// Fuzzing the robot TOML found an 8-joint arm whose joints span up to 10⁴ rad: IK listed
 /// every 2π-shift of every solution, 4 per joint, 4⁸ per solution (48 128 solutions, seconds
 /// of work; more joints would exhaust memory). Shifts are now the nearest to the reference,
