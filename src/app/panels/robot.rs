@@ -71,7 +71,7 @@ impl Cell {
 }
 
 /// Which cell a problem belongs to.
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Spot {
     /// x, y, z, roll, pitch, yaw.
     Base(usize),
@@ -371,5 +371,85 @@ fn convention_label(convention: Convention) -> String {
     match convention {
         Convention::Modified => format!("{convention} (Craig)"),
         Convention::Standard => convention.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::builtin_scene;
+
+    fn model() -> Model {
+        Model::new(builtin_scene("seed").expect("built in"), None)
+    }
+
+    /// Types `text` into a cell, as the cell's own editing would, and applies the table.
+    fn typed(editor: &mut RobotEditor, spot: Spot, text: &str, model: &mut Model) -> Option<Spot> {
+        let cell = match spot {
+            Spot::Base(k) => &mut editor.base[k],
+            Spot::Link(i, field) => {
+                let f = LINK_FIELDS
+                    .iter()
+                    .position(|c| c.0 == field)
+                    .expect("a column");
+                &mut editor.links[i][f]
+            }
+            Spot::Cylinder(i, field) => {
+                let f = CYLINDER_FIELDS
+                    .iter()
+                    .position(|c| c.0 == field)
+                    .expect("a column");
+                &mut editor.cylinders[i].cells[f]
+            }
+        };
+        cell.text = text.to_string();
+        cell.value = text.parse::<f64>().ok().map(|v| match cell.unit {
+            Unit::Metre => v,
+            Unit::Degree => v.to_radians(),
+        });
+        editor.apply(model, Some(spot)).err().and_then(|p| p.spot)
+    }
+
+    #[test]
+    fn a_problem_flags_the_cell_it_is_in() {
+        let mut model = model();
+        let mut editor = RobotEditor::new(&model);
+        let lo = Spot::Link(2, LinkField::LimitLo);
+        let hi = Spot::Link(2, LinkField::LimitHi);
+        // Limits out of order: the one just typed, whichever it is; the upper one when the
+        // cell typed into is elsewhere.
+        assert_eq!(typed(&mut editor, lo, "200", &mut model), Some(lo));
+        assert_eq!(typed(&mut editor, hi, "190", &mut model), Some(hi));
+        let a = Spot::Link(0, LinkField::A);
+        assert_eq!(typed(&mut editor, a, "0.01", &mut model), Some(hi));
+        assert_eq!(typed(&mut editor, lo, "-180", &mut model), None);
+        assert_eq!(typed(&mut editor, a, "0", &mut model), None);
+
+        let from = Spot::Cylinder(2, CylinderField::From);
+        let to = Spot::Cylinder(2, CylinderField::To);
+        assert_eq!(typed(&mut editor, from, "0.5", &mut model), Some(from));
+        assert_eq!(typed(&mut editor, to, "0.6", &mut model), None);
+
+        // Base errors reach their cell: a translation by its axis, an angle by its own.
+        assert_eq!(
+            typed(&mut editor, Spot::Base(1), "1e5", &mut model),
+            Some(Spot::Base(1))
+        );
+        assert_eq!(typed(&mut editor, Spot::Base(1), "0", &mut model), None);
+        assert_eq!(
+            typed(&mut editor, Spot::Base(4), "inf", &mut model),
+            Some(Spot::Base(4))
+        );
+        assert_eq!(typed(&mut editor, Spot::Base(4), "0", &mut model), None);
+
+        assert_eq!(typed(&mut editor, a, "-2e4", &mut model), Some(a));
+        assert_eq!(typed(&mut editor, a, "abc", &mut model), Some(a));
+        assert_eq!(typed(&mut editor, a, "0", &mut model), None);
+        // Only the accepted edits reached the robot.
+        let mut expected = builtin_scene("seed").expect("built in").robot;
+        expected.links[2].limits = [(-180.0_f64).to_radians(), 190.0_f64.to_radians()];
+        expected.cylinders[2].from = 0.5;
+        expected.cylinders[2].to = 0.6;
+        assert_eq!(model.scene.robot, expected);
     }
 }
