@@ -21,6 +21,8 @@ pub const MAX_ANGLE: f64 = 1.0e4;
 pub const MAX_RATE: f64 = 1.0e4;
 /// Longest duration accepted, in seconds (a day): the control period and the time budget.
 pub const MAX_DURATION: f64 = 86_400.0;
+/// Smallest control period accepted, seconds.
+pub const MIN_DT: f64 = 1e-6;
 
 /// `v`, when it is a finite number.
 pub(super) fn finite(v: f64) -> Result<f64, String> {

@@ -1,6 +1,6 @@
 //! The TOML shapes of the scene and robot files (README "Files"), read and written alike:
-//! `validate` turns them into models, `write` turns models back into them. A new key is a
-//! field here plus its line in each of those two.
+//! `validate` and `read_robot` turn them into models, `write` turns models back into them. A
+//! new key is a field here, plus its line in the reader and in the writer.
 //!
 //! A robot's own keys appear twice, in [`RobotFile`] and inline in [`RobotSection`]: serde's
 //! `flatten` would lose the spans that place errors, so both lend a [`RobotKeys`] view.

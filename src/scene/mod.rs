@@ -6,6 +6,7 @@ mod error;
 mod file;
 mod plan_json;
 mod query;
+mod read_robot;
 mod validate;
 mod write;
 
@@ -13,7 +14,7 @@ use std::path::{Component, Path, PathBuf};
 
 pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
 pub use check::{
-    MAX_ANGLE, MAX_DURATION, MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, check_robot,
+    MAX_ANGLE, MAX_DURATION, MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, check_robot,
 };
 pub use error::{
     BaseField, CylinderField, Field, FieldError, LinkField, ObstacleField, PlannerField,
@@ -31,8 +32,6 @@ use validate::Source;
 
 /// The seed's clearance, metres.
 pub const DEFAULT_CLEARANCE: f64 = 0.01;
-/// Smallest control period accepted, seconds.
-pub const MIN_DT: f64 = 1e-6;
 
 /// What the planner should reach.
 #[derive(Debug, Clone, PartialEq)]
@@ -160,5 +159,5 @@ fn normalise(path: &Path) -> PathBuf {
 pub fn parse_robot(text: &str, name: &str) -> Result<Robot, SceneError> {
     let src = Source { name, text };
     let parsed: file::RobotFile = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
-    validate::robot_from_file(&src, &parsed)
+    read_robot::robot_from_file(&src, &parsed)
 }
