@@ -1,6 +1,6 @@
 //! One spelling per value for the small enums that files and the command line name
 //! (`"modified"`, `"z"`, `"rrt-connect"`, `"min-jerk"`): `name`, `Display`, `FromStr` and serde
-//! all read it from the one list given to [`spelled!`].
+//! all read it from the one list given to `spelled!`.
 
 /// `a, b or c`: the names an unknown one is told about.
 pub(crate) fn either(names: &[&str]) -> String {
