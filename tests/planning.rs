@@ -1,5 +1,5 @@
 //! Planners on the shipped scenes, checked by an independent dense sweep; proven edges; the
-//! event log; the seed RRT's parameters; failures.
+//! event log; the goal-steered RRT's parameters; failures.
 
 use armviz::collision::{Ball, CollisionWorld, EdgeScratch, EdgeVerdict, balls};
 use armviz::plan::{
@@ -119,7 +119,7 @@ fn a_thin_obstacle_between_ten_samples_is_caught_by_the_proof() {
     let a = vec![-2.5, 0.0, 0.0, 0.0, 0.0, 0.0];
     let b = vec![2.5, 0.0, 0.0, 0.0, 0.0, 0.0];
     let lerp = |s: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + s * (y - x)).collect() };
-    // A 5 mm ball where the wrist passes halfway between the seed's first two samples.
+    // A 5 mm ball where the wrist passes halfway between the blog's first two samples.
     let wrist = robot.tool_pose(&lerp(0.05)).translation.vector;
     let world = CollisionWorld::new(
         robot.clone(),
@@ -130,9 +130,9 @@ fn a_thin_obstacle_between_ten_samples_is_caught_by_the_proof() {
         &[],
         0.01,
     );
-    let seed_check_accepts = (0..=10).all(|i| !world.check(&lerp(i as f64 / 10.0)).collides());
+    let blog_check_accepts = (0..=10).all(|i| !world.check(&lerp(i as f64 / 10.0)).collides());
     assert!(
-        seed_check_accepts,
+        blog_check_accepts,
         "the 10-sample check must miss this ball for the test to mean anything"
     );
     let report = world.prove_edge(&a, &b, &mut EdgeScratch::default());
@@ -187,9 +187,11 @@ fn same_seed_same_result_bit_for_bit() {
 }
 
 #[test]
-fn the_seed_rrt_parameters_have_their_documented_effect() {
+fn the_goal_steered_rrt_parameters_have_their_documented_effect() {
     let scene = builtin_scene("seed").unwrap();
-    let planned = scene.plan().expect("the seed RRT solves the seed scene");
+    let planned = scene
+        .plan()
+        .expect("the goal-steered RRT solves the seed scene");
     let config = &scene.planner;
     assert!(
         planned.search.stats.iterations < config.max_iterations / 2,
@@ -221,7 +223,7 @@ fn the_seed_rrt_parameters_have_their_documented_effect() {
         let along: f64 = delta.iter().zip(&u_goal).map(|(a, b)| a * b).sum();
         assert!(along >= config.step * (config.kp - 1.0) - 1e-12);
     }
-    // Success: the goal's parent's parent was within the seed's per-joint tolerance.
+    // Success: the goal's parent's parent was within the blog's per-joint tolerance.
     let goal_node = log.node_count() - 1;
     let new = log.first_parent[goal_node] as usize;
     let near = log.first_parent[new] as usize;
@@ -233,7 +235,7 @@ fn the_seed_rrt_parameters_have_their_documented_effect() {
     {
         assert!((g - q).abs() < t);
     }
-    // A tiny budget fails with the seed's report of the nearest node.
+    // A tiny budget fails with the blog's report of the nearest node.
     let mut short = scene.clone();
     short.planner.max_iterations = 20;
     match short.plan() {

@@ -3,10 +3,10 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// The planners of CONTRACT.md.
+/// The planners (README, How it works: Planners).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Algorithm {
-    /// The seed's RRT: each extension is steered toward the goal by Kp.
+    /// The seed blog's goal-steered RRT: each extension is steered toward the goal by Kp.
     Rrt,
     RrtConnect,
     RrtStar,
@@ -41,22 +41,22 @@ impl FromStr for Algorithm {
     }
 }
 
-/// The seed's per-joint goal tolerance, in multiples of ten steps (SEED.md §3); joints past the
-/// sixth reuse the last factor.
-pub const SEED_GOAL_FACTORS: [f64; 6] = [2.0, 2.0, 2.0, 20.0, 15.0, 15.0];
+/// The goal-steered RRT's per-joint goal tolerance, in multiples of ten steps (README, How it
+/// works: Planners); joints past the sixth reuse the last factor.
+pub const GOAL_TOLERANCE_FACTORS: [f64; 6] = [2.0, 2.0, 2.0, 20.0, 15.0, 15.0];
 
 /// Parameters of one planning query.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlannerConfig {
     pub algorithm: Algorithm,
-    /// Joint-space step in radians (the seed's angle step).
+    /// Joint-space step of the goal-steered RRT, radians.
     pub step: f64,
-    /// The seed RRT's goal attraction weight.
+    /// The goal-steered RRT's goal attraction weight.
     pub kp: f64,
     pub max_iterations: u64,
     pub seed: u64,
     /// Probability of sampling the goal instead of a uniform sample; `None` takes the
-    /// algorithm's default (0 for the seed's RRT, which steers by Kp instead).
+    /// algorithm's default (0 for the goal-steered RRT, which steers by Kp instead).
     pub goal_bias: Option<f64>,
     /// Longest extension of RRT-Connect and RRT*, radians (edges are proven, so it can be long).
     pub range: f64,
@@ -91,10 +91,12 @@ impl PlannerConfig {
         })
     }
 
-    /// The seed's goal tolerance per joint: `step * 10 * factor`.
+    /// The goal-steered RRT's goal tolerance per joint: `step * 10 * factor`.
     pub fn goal_tolerance(&self, dof: usize) -> Vec<f64> {
         (0..dof)
-            .map(|j| self.step * 10.0 * SEED_GOAL_FACTORS[j.min(SEED_GOAL_FACTORS.len() - 1)])
+            .map(|j| {
+                self.step * 10.0 * GOAL_TOLERANCE_FACTORS[j.min(GOAL_TOLERANCE_FACTORS.len() - 1)]
+            })
             .collect()
     }
 }

@@ -4,6 +4,8 @@
 //! Nodes are only ever appended, so the tree after iteration k is a prefix of the node array
 //! (`nodes_after`); RRT* rewirings are kept in order and undone or redone to reach any k.
 
+use crate::collision::{EdgeVerdict, PairDistance};
+
 /// Marks "no node" in `u32` node fields.
 pub const NO_NODE: u32 = u32::MAX;
 
@@ -41,6 +43,28 @@ pub struct Event {
     pub outcome: Outcome,
     /// Which tree was extended (RRT-Connect: 0 from the start, 1 from the goal).
     pub tree: u8,
+}
+
+/// Why an extension added no node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum Refusal {
+    OutOfLimits,
+    Degenerate,
+    /// The edge could be neither proven free nor shown to collide.
+    Unproven,
+    /// The edge hits an obstacle: this cylinder–ball pair.
+    Blocked(PairDistance),
+}
+
+impl Refusal {
+    /// What an edge verdict refuses; `None` for a free edge.
+    pub(super) fn of(verdict: &EdgeVerdict) -> Option<Refusal> {
+        match verdict {
+            EdgeVerdict::Free => None,
+            EdgeVerdict::Collides { pair, .. } => Some(Refusal::Blocked(*pair)),
+            EdgeVerdict::Unproven { .. } => Some(Refusal::Unproven),
+        }
+    }
 }
 
 /// RRT*: `node`'s parent changed from `old_parent` to `new_parent`.
@@ -118,15 +142,68 @@ impl EventLog {
         id
     }
 
-    pub(super) fn record(&mut self, sample: &[f64], event: Event) {
-        self.samples.extend(sample.iter().map(|&v| v as f32));
-        self.events.push(event);
+    /// RRT*: `node` moves from `old_parent` to `new_parent`.
+    pub(super) fn add_rewire(&mut self, node: u32, old_parent: u32, new_parent: u32) {
+        self.rewires.push(Rewire {
+            node,
+            old_parent,
+            new_parent,
+        });
     }
 
-    pub(super) fn record_blocked_target(&mut self, q: &[f64]) {
-        let iteration = self.events.len() as u32;
-        self.blocked_targets
-            .push((iteration, q.iter().map(|&v| v as f32).collect()));
+    /// Logs an iteration whose extension from `near` in `tree` added a node; `reached`: the
+    /// goal joined the tree too.
+    pub(super) fn record_added(&mut self, sample: &[f64], tree: u8, near: u32, reached: bool) {
+        let outcome = if reached {
+            Outcome::Reached
+        } else {
+            Outcome::Added
+        };
+        self.record(sample, tree, near, outcome, None);
+    }
+
+    /// Logs an iteration whose extension from `near` in `tree` toward `target` added nothing.
+    pub(super) fn record_refused(
+        &mut self,
+        sample: &[f64],
+        tree: u8,
+        near: u32,
+        target: &[f64],
+        refusal: Refusal,
+    ) {
+        let (outcome, blocker) = match refusal {
+            Refusal::OutOfLimits => (Outcome::OutOfLimits, None),
+            Refusal::Degenerate => (Outcome::Degenerate, None),
+            Refusal::Unproven => (Outcome::Unproven, None),
+            Refusal::Blocked(pair) => {
+                let iteration = self.events.len() as u32;
+                self.blocked_targets
+                    .push((iteration, target.iter().map(|&v| v as f32).collect()));
+                (Outcome::Blocked, Some(pair))
+            }
+        };
+        self.record(sample, tree, near, outcome, blocker);
+    }
+
+    /// Appends one iteration; the node and rewiring counters are the log's own.
+    fn record(
+        &mut self,
+        sample: &[f64],
+        tree: u8,
+        near: u32,
+        outcome: Outcome,
+        blocker: Option<PairDistance>,
+    ) {
+        self.samples.extend(sample.iter().map(|&v| v as f32));
+        self.events.push(Event {
+            nodes_after: self.node_count() as u32,
+            rewires_after: self.rewires.len() as u32,
+            near,
+            obstacle: blocker.map_or(u32::MAX, |p| p.obstacle as u32),
+            cylinder: blocker.map_or(u16::MAX, |p| p.cylinder as u16),
+            outcome,
+            tree,
+        });
     }
 
     /// Mean bytes stored per iteration (events, samples, rewirings, blocked targets).
@@ -173,5 +250,68 @@ impl EventLog {
             .iter()
             .take_while(|p| **p == NO_NODE)
             .count()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_log_counts_nodes_and_rewirings_and_keeps_blocked_targets() {
+        let mut log = EventLog::new(2);
+        let root = log.add_node(&[0.0, 0.0], NO_NODE, 0);
+        let pair = PairDistance {
+            cylinder: 3,
+            obstacle: 5,
+            distance: 0.001,
+        };
+        log.record_refused(&[1.0, 1.0], 1, root, &[0.5, 0.25], Refusal::Blocked(pair));
+        let a = log.add_node(&[0.1, 0.0], root, 0);
+        log.record_added(&[0.2, 0.0], 0, root, false);
+        let b = log.add_node(&[0.1, 0.1], root, 0);
+        log.add_rewire(b, root, a);
+        log.record_added(&[0.2, 0.2], 0, a, true);
+        log.record_refused(&[0.3, 0.3], 0, b, &[0.3, 0.3], Refusal::Degenerate);
+
+        assert_eq!(
+            log.events[0],
+            Event {
+                nodes_after: 1,
+                rewires_after: 0,
+                near: root,
+                obstacle: 5,
+                cylinder: 3,
+                outcome: Outcome::Blocked,
+                tree: 1,
+            }
+        );
+        let counters = |e: &Event| (e.nodes_after, e.rewires_after, e.outcome, e.obstacle);
+        assert_eq!(counters(&log.events[1]), (2, 0, Outcome::Added, u32::MAX));
+        assert_eq!(counters(&log.events[2]), (3, 1, Outcome::Reached, u32::MAX));
+        assert_eq!(
+            counters(&log.events[3]),
+            (3, 1, Outcome::Degenerate, u32::MAX)
+        );
+        // Only the blocked iteration keeps its target.
+        assert_eq!(log.blocked_target(0), Some(&[0.5_f32, 0.25][..]));
+        assert_eq!(log.blocked_target(3), None);
+        assert_eq!(log.sample(2), &[0.2_f32, 0.2]);
+        assert_eq!(log.snapshot(1).parents, vec![NO_NODE, root]);
+        assert_eq!(log.snapshot(2).parents, vec![NO_NODE, root, a]);
+    }
+
+    #[test]
+    fn an_edge_verdict_names_its_refusal() {
+        let pair = PairDistance {
+            cylinder: 1,
+            obstacle: 2,
+            distance: 0.0,
+        };
+        let collides = EdgeVerdict::Collides { s: 0.5, pair };
+        assert_eq!(Refusal::of(&collides), Some(Refusal::Blocked(pair)));
+        let unproven = EdgeVerdict::Unproven { s: 0.5 };
+        assert_eq!(Refusal::of(&unproven), Some(Refusal::Unproven));
+        assert_eq!(Refusal::of(&EdgeVerdict::Free), None);
     }
 }

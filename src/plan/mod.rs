@@ -10,7 +10,7 @@ mod search;
 mod shortcut;
 mod star;
 
-pub use config::{Algorithm, MAX_ITERATIONS, PlannerConfig, SEED_GOAL_FACTORS};
+pub use config::{Algorithm, GOAL_TOLERANCE_FACTORS, MAX_ITERATIONS, PlannerConfig};
 pub use events::{Event, EventLog, NO_NODE, Outcome, Rewire, TreeSnapshot};
 pub use goal::{GoalError, GoalSpec, resolve_goal};
 pub use nearest::NearestIndex;
@@ -61,7 +61,7 @@ pub fn search(
         };
     }
     match config.algorithm {
-        Algorithm::Rrt => rrt::seed_rrt(world, start, goal, config),
+        Algorithm::Rrt => rrt::goal_steered_rrt(world, start, goal, config),
         Algorithm::RrtConnect => connect::rrt_connect(world, start, goal, config),
         Algorithm::RrtStar => star::rrt_star(world, start, goal, config),
     }

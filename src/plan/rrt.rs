@@ -1,11 +1,11 @@
-//! The seed's goal-steered RRT (SEED.md §3), with proven-free edges and samples inside the
-//! joint limits.
+//! The seed blog's goal-steered RRT (README, How it works: Planners), with proven-free edges
+//! and samples inside the joint limits.
 
 use super::config::PlannerConfig;
-use super::events::{Event, EventLog, NO_NODE, Outcome};
+use super::events::{NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{Failure, Prover, Sampler, SearchResult, SearchStats, branch};
-use crate::collision::{CollisionWorld, EdgeVerdict};
+use super::search::{Nearest, SearchResult, SearchRun, branch, distance};
+use crate::collision::CollisionWorld;
 
 fn unit(v: &[f64]) -> Vec<f64> {
     let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -16,8 +16,8 @@ fn unit(v: &[f64]) -> Vec<f64> {
     }
 }
 
-/// The seed's failure metric: joints 1–3 weigh 100 times the others (squared).
-fn seed_gap(q: &[f64], goal: &[f64]) -> f64 {
+/// The blog's failure metric: joints 1–3 weigh 100 times the others (squared).
+fn arm_weighted_gap(q: &[f64], goal: &[f64]) -> f64 {
     q.iter()
         .zip(goal)
         .enumerate()
@@ -28,46 +28,17 @@ fn seed_gap(q: &[f64], goal: &[f64]) -> f64 {
         .sum()
 }
 
-/// Fills an event's blocking fields from an edge verdict; returns the outcome.
-pub(super) fn rejection(verdict: &EdgeVerdict, event: &mut Event) -> Outcome {
-    match verdict {
-        EdgeVerdict::Collides { pair, .. } => {
-            event.cylinder = pair.cylinder as u16;
-            event.obstacle = pair.obstacle as u32;
-            Outcome::Blocked
-        }
-        EdgeVerdict::Unproven { .. } => Outcome::Unproven,
-        EdgeVerdict::Free => Outcome::Added,
-    }
-}
-
-pub(super) fn blank_event(near: u32, tree: u8) -> Event {
-    Event {
-        nodes_after: 0,
-        rewires_after: 0,
-        near,
-        obstacle: u32::MAX,
-        cylinder: u16::MAX,
-        outcome: Outcome::Added,
-        tree,
-    }
-}
-
-/// Runs the seed's RRT from `start` to `goal` (both already checked free).
-pub fn seed_rrt(
+/// Runs the goal-steered RRT from `start` to `goal` (both already checked free).
+pub fn goal_steered_rrt(
     world: &CollisionWorld,
     start: &[f64],
     goal: &[f64],
     config: &PlannerConfig,
 ) -> SearchResult {
     let robot = world.robot();
-    let dof = robot.dof();
-    let mut log = EventLog::new(dof);
-    let mut prover = Prover::new(world);
-    let mut sampler = Sampler::new(config.seed, robot.limits());
-    let mut index = NearestIndex::new(dof);
-    let root = log.add_node(start, NO_NODE, 0);
-    index.insert(start, root);
+    let mut run = SearchRun::new(world, config);
+    let mut index = NearestIndex::new(robot.dof());
+    index.insert(start, run.log.add_node(start, NO_NODE, 0));
 
     let goal_direction = unit(
         &start
@@ -76,14 +47,15 @@ pub fn seed_rrt(
             .map(|(s, g)| g - s)
             .collect::<Vec<_>>(),
     );
-    let tolerance = config.goal_tolerance(dof);
-    let mut sample = Vec::with_capacity(dof);
+    let tolerance = config.goal_tolerance(robot.dof());
+    let mut sample = Vec::with_capacity(robot.dof());
     let mut found = None;
 
     for _ in 0..config.max_iterations {
-        sampler.biased(config.effective_goal_bias(), goal, &mut sample);
+        run.sampler
+            .biased(config.effective_goal_bias(), goal, &mut sample);
         let (near, _) = index.nearest(&sample).expect("the tree has its root");
-        let q_near = log.node(near as usize).to_vec();
+        let q_near = run.log.node(near as usize).to_vec();
         let random_direction = unit(
             &sample
                 .iter()
@@ -96,71 +68,48 @@ pub fn seed_rrt(
             .zip(random_direction.iter().zip(&goal_direction))
             .map(|(n, (r, g))| n + config.step * (r + config.kp * g))
             .collect();
-        let mut event = blank_event(near, 0);
-        event.outcome = if !robot.within_limits(&q_new) {
-            Outcome::OutOfLimits
+        let refusal = if !robot.within_limits(&q_new) {
+            Some(Refusal::OutOfLimits)
         } else if q_new == q_near {
-            Outcome::Degenerate
+            Some(Refusal::Degenerate)
         } else {
-            let report = prover.edge(&q_near, &q_new);
-            rejection(&report.verdict, &mut event)
+            Refusal::of(&run.prover.edge(&q_near, &q_new).verdict)
         };
-        if event.outcome != Outcome::Added {
-            if event.outcome == Outcome::Blocked {
-                log.record_blocked_target(&q_new);
-            }
-            event.nodes_after = log.node_count() as u32;
-            log.record(&sample, event);
+        if let Some(refusal) = refusal {
+            run.log.record_refused(&sample, 0, near, &q_new, refusal);
             continue;
         }
-        let new = log.add_node(&q_new, near, 0);
+        let new = run.log.add_node(&q_new, near, 0);
         index.insert(&q_new, new);
-        // The seed tests q_near (not q_new) against the goal tolerance, then links q_new.
+        // The blog tests q_near (not q_new) against the goal tolerance, then links q_new.
         let near_goal = q_near
             .iter()
             .zip(goal)
             .zip(&tolerance)
             .all(|((q, g), t)| (g - q).abs() < *t);
-        if near_goal && prover.edge(&q_new, goal).is_free() {
-            let goal_node = log.add_node(goal, new, 0);
-            event.outcome = Outcome::Reached;
-            found = Some(goal_node);
+        if near_goal && run.prover.edge(&q_new, goal).is_free() {
+            found = Some(run.log.add_node(goal, new, 0));
         }
-        event.nodes_after = log.node_count() as u32;
-        log.record(&sample, event);
+        run.log.record_added(&sample, 0, near, found.is_some());
         if found.is_some() {
             break;
         }
     }
 
-    let stats = SearchStats {
-        iterations: log.iterations() as u64,
-        nodes: log.node_count() as u64,
-        collision_checks: prover.checks,
-        edges: prover.edges,
-    };
-    let path = match found {
-        Some(goal_node) => Ok(branch(&log, &log.first_parent, goal_node)),
+    let log = &run.log;
+    let found = match found {
+        Some(goal_node) => Ok(branch(log, &log.first_parent, goal_node)),
         None => {
             let nearest = (0..log.node_count())
                 .min_by(|&a, &b| {
-                    seed_gap(log.node(a), goal).total_cmp(&seed_gap(log.node(b), goal))
+                    arm_weighted_gap(log.node(a), goal)
+                        .total_cmp(&arm_weighted_gap(log.node(b), goal))
                 })
                 .unwrap_or(0);
             let q = log.node(nearest).to_vec();
-            let gap = super::search::distance(&q, goal);
-            Err(Failure::Exhausted {
-                iterations: stats.iterations,
-                nodes: stats.nodes,
-                nearest: q,
-                gap,
-            })
+            let gap = distance(&q, goal);
+            Err(Nearest { q, gap })
         }
     };
-    SearchResult {
-        path,
-        log,
-        stats,
-        cost_history: Vec::new(),
-    }
+    run.finish(found, Vec::new())
 }

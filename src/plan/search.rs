@@ -6,15 +6,17 @@ use std::fmt;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::config::PlannerConfig;
 use super::events::EventLog;
+use super::nearest::NearestIndex;
 use crate::collision::{CollisionWorld, EdgeReport, EdgeScratch, PairDistance};
 
 /// Counts every configuration check and proven edge of one query.
 pub struct Prover<'w> {
     pub world: &'w CollisionWorld,
     scratch: EdgeScratch,
-    pub checks: u64,
-    pub edges: u64,
+    checks: u64,
+    edges: u64,
 }
 
 impl<'w> Prover<'w> {
@@ -32,6 +34,16 @@ impl<'w> Prover<'w> {
         self.checks += u64::from(report.checks);
         self.edges += 1;
         report
+    }
+
+    /// The counters of a search whose trees are in `log` and whose edges this prover proved.
+    pub fn stats(&self, log: &EventLog) -> SearchStats {
+        SearchStats {
+            iterations: log.iterations() as u64,
+            nodes: log.node_count() as u64,
+            collision_checks: self.checks,
+            edges: self.edges,
+        }
     }
 }
 
@@ -105,6 +117,19 @@ pub fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
+/// `from` moved toward `to` by at most `range`; `true` when it reached `to`.
+pub(super) fn steer(from: &[f64], to: &[f64], range: f64) -> (Vec<f64>, bool) {
+    let d = distance(from, to);
+    if d <= range {
+        return (to.to_vec(), true);
+    }
+    let t = range / d;
+    (
+        from.iter().zip(to).map(|(a, b)| a + t * (b - a)).collect(),
+        false,
+    )
+}
+
 /// Counters of one query; times are measured by the caller.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SearchStats {
@@ -121,7 +146,8 @@ pub enum Failure {
     GoalCollides(PairDistance, f64),
     StartOutsideLimits(usize),
     GoalOutsideLimits(usize),
-    /// The budget ran out; the node nearest the goal (seed's weighting) and its gap.
+    /// The budget ran out; the node nearest the goal (by the planner's own measure) and its
+    /// joint-space distance to the goal.
     Exhausted {
         iterations: u64,
         nodes: u64,
@@ -181,6 +207,61 @@ pub struct SearchResult {
     pub stats: SearchStats,
     /// RRT*: (iteration, best path cost) each time the best improved.
     pub cost_history: Vec<(u64, f64)>,
+}
+
+/// The node of a failed search that came nearest the goal, and its distance to the goal.
+pub(super) struct Nearest {
+    pub q: Vec<f64>,
+    pub gap: f64,
+}
+
+impl Nearest {
+    /// The node of `index` nearest `goal` in joint space.
+    pub(super) fn in_index(index: &NearestIndex, log: &EventLog, goal: &[f64]) -> Nearest {
+        let (id, d2) = index.nearest(goal).expect("the tree has its root");
+        Nearest {
+            q: log.node(id as usize).to_vec(),
+            gap: d2.sqrt(),
+        }
+    }
+}
+
+/// A search in progress: what every planner keeps (the log, the edge prover, the sampler).
+pub(super) struct SearchRun<'w> {
+    pub log: EventLog,
+    pub prover: Prover<'w>,
+    pub sampler: Sampler,
+}
+
+impl<'w> SearchRun<'w> {
+    pub(super) fn new(world: &'w CollisionWorld, config: &PlannerConfig) -> Self {
+        Self {
+            log: EventLog::new(world.robot().dof()),
+            prover: Prover::new(world),
+            sampler: Sampler::new(config.seed, world.robot().limits()),
+        }
+    }
+
+    /// The result: the path found, or the budget's exhaustion and the nearest node.
+    pub(super) fn finish(
+        self,
+        found: Result<Vec<Vec<f64>>, Nearest>,
+        cost_history: Vec<(u64, f64)>,
+    ) -> SearchResult {
+        let stats = self.prover.stats(&self.log);
+        let path = found.map_err(|Nearest { q, gap }| Failure::Exhausted {
+            iterations: stats.iterations,
+            nodes: stats.nodes,
+            nearest: q,
+            gap,
+        });
+        SearchResult {
+            path,
+            log: self.log,
+            stats,
+            cost_history,
+        }
+    }
 }
 
 /// Walks parents from `node` to its root and returns the configurations root-first.
