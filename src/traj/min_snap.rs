@@ -72,6 +72,20 @@ enum Kind {
     Acceleration,
 }
 
+impl Kind {
+    const ALL: [Kind; 3] = [Kind::Position, Kind::Velocity, Kind::Acceleration];
+
+    /// Joint j's limit of this kind as `[lo, hi]` (`[-v, v]` for velocity and acceleration),
+    /// or `None` where `limits` leave it unbounded.
+    fn bound(self, limits: &JointLimits, j: usize) -> Option<[f64; 2]> {
+        match self {
+            Kind::Position => limits.position.as_ref().map(|p| p[j]),
+            Kind::Velocity => limits.velocity.as_ref().map(|v| [-v[j], v[j]]),
+            Kind::Acceleration => limits.acceleration.as_ref().map(|a| [-a[j], a[j]]),
+        }
+    }
+}
+
 /// What the right-hand side of an equality row is, per joint.
 #[derive(Clone, Copy)]
 enum EqRhs {
@@ -118,14 +132,11 @@ pub fn min_snap<W: AsRef<[f64]>>(
     check_limits(limits, dof, options.subdivisions)?;
     let w: Vec<&[f64]> = waypoints.iter().map(|x| x.as_ref()).collect();
     precheck(limits, &w, &end)?;
-    let kinds: Vec<Kind> = [
-        (Kind::Position, limits.position.is_some()),
-        (Kind::Velocity, limits.velocity.is_some()),
-        (Kind::Acceleration, limits.acceleration.is_some()),
-    ]
-    .into_iter()
-    .filter_map(|(k, on)| on.then_some(k))
-    .collect();
+    // A limit is given for every joint or for none (check_limits), so joint 0 speaks for all.
+    let kinds: Vec<Kind> = Kind::ALL
+        .into_iter()
+        .filter(|k| k.bound(limits, 0).is_some())
+        .collect();
     let qp = build_qp(durations, options.subdivisions, !kinds.is_empty());
     let a_all = constraint_matrix(&qp, &kinds);
     let n = durations.len();
@@ -184,33 +195,13 @@ fn check_limits(limits: &JointLimits, dof: usize, subdivisions: usize) -> Result
 }
 
 fn describe(kind: Kind, j: usize, limits: &JointLimits) -> String {
-    match (kind, limits) {
-        (
-            Kind::Position,
-            JointLimits {
-                position: Some(p), ..
-            },
-        ) => {
-            format!("position limit [{}, {}] rad", p[j][0], p[j][1])
-        }
-        (
-            Kind::Velocity,
-            JointLimits {
-                velocity: Some(v), ..
-            },
-        ) => {
-            format!("velocity limit {} rad/s", v[j])
-        }
-        (
-            Kind::Acceleration,
-            JointLimits {
-                acceleration: Some(a),
-                ..
-            },
-        ) => {
-            format!("acceleration limit {} rad/s²", a[j])
-        }
-        _ => unreachable!("only active limits are described"),
+    let [lo, hi] = kind
+        .bound(limits, j)
+        .expect("only active limits are described");
+    match kind {
+        Kind::Position => format!("position limit [{lo}, {hi}] rad"),
+        Kind::Velocity => format!("velocity limit {hi} rad/s"),
+        Kind::Acceleration => format!("acceleration limit {hi} rad/s²"),
     }
 }
 
@@ -221,27 +212,30 @@ fn precheck(limits: &JointLimits, w: &[&[f64]], end: &super::EndValues) -> Resul
         joint: j,
         reason,
     };
-    if let Some(p) = &limits.position {
-        for (k, wk) in w.iter().enumerate() {
-            for (j, &q) in wk.iter().enumerate() {
-                if q < p[j][0] || q > p[j][1] {
-                    return Err(fail(
-                        Kind::Position,
-                        j,
-                        format!("(waypoints[{k}] = {q} is outside it)"),
-                    ));
-                }
+    for (k, wk) in w.iter().enumerate() {
+        for (j, &q) in wk.iter().enumerate() {
+            if let Some([lo, hi]) = Kind::Position.bound(limits, j)
+                && (q < lo || q > hi)
+            {
+                return Err(fail(
+                    Kind::Position,
+                    j,
+                    format!("(waypoints[{k}] = {q} is outside it)"),
+                ));
             }
         }
     }
     let ends = [
-        (Kind::Velocity, &limits.velocity, 0, "velocity"),
-        (Kind::Acceleration, &limits.acceleration, 1, "acceleration"),
+        (Kind::Velocity, 0, "velocity"),
+        (Kind::Acceleration, 1, "acceleration"),
     ];
-    for (kind, lim, order, name) in ends {
-        let Some(lim) = lim else { continue };
+    for (kind, order, name) in ends {
         for (side, vals) in [("start", &end.start[order]), ("end", &end.end[order])] {
-            if let Some(j) = (0..lim.len()).find(|&j| vals[j].abs() > lim[j]) {
+            let exceeds = |j: &usize| {
+                kind.bound(limits, *j)
+                    .is_some_and(|[_, hi]| vals[*j].abs() > hi)
+            };
+            if let Some(j) = (0..vals.len()).find(exceeds) {
                 return Err(fail(
                     kind,
                     j,
@@ -268,9 +262,20 @@ fn diff_row(piece: usize, first: usize, m: usize, scale: f64) -> Vec<(usize, f64
 }
 
 fn build_qp(h: &[f64], subdivisions: usize, with_limits: bool) -> Qp {
-    let n = h.len();
-    let nv = n * NC;
-    // Hessian of one piece in its control points: D4ᵀ G3 D4, upper triangle.
+    Qp {
+        nv: h.len() * NC,
+        hessian: hessian(h),
+        eq: equalities(h),
+        ineq: if with_limits {
+            limit_rows(h, subdivisions)
+        } else {
+            Vec::new()
+        },
+    }
+}
+
+/// `∫ snap²` of one piece in its control points, `D4ᵀ G3 D4` (unweighted).
+fn snap_block() -> [[f64; NC]; NC] {
     let gram = |a: usize, b: usize| {
         bernstein::binomial(3, a) * bernstein::binomial(3, b)
             / (7.0 * bernstein::binomial(6, a + b))
@@ -293,6 +298,13 @@ fn build_qp(h: &[f64], subdivisions: usize, with_limits: bool) -> Qp {
             }
         }
     }
+    block
+}
+
+/// The cost's Hessian over all pieces' control points, upper triangle.
+fn hessian(h: &[f64]) -> CscMatrix<f64> {
+    let nv = h.len() * NC;
+    let block = snap_block();
     // Weights (h_max / h_i)^7 >= 1: the solver's static regularisation (1e-8) must stay small
     // against every piece's Hessian, or long pieces are solved inaccurately.
     let h_max = h.iter().copied().fold(0.0, f64::max);
@@ -307,8 +319,13 @@ fn build_qp(h: &[f64], subdivisions: usize, with_limits: bool) -> Qp {
             }
         }
     }
-    let hessian = CscMatrix::new_from_triplets(nv, nv, ri, ci, vals);
+    CscMatrix::new_from_triplets(nv, nv, ri, ci, vals)
+}
 
+/// Interpolation of the waypoints, continuity of derivatives 1..3 at interior waypoints, and
+/// derivatives 1..3 at both ends.
+fn equalities(h: &[f64]) -> Vec<(Vec<(usize, f64)>, EqRhs)> {
+    let n = h.len();
     let mut eq = Vec::new();
     for i in 0..n {
         eq.push((vec![(i * NC, 1.0)], EqRhs::Waypoint(i)));
@@ -335,65 +352,89 @@ fn build_qp(h: &[f64], subdivisions: usize, with_limits: bool) -> Qp {
             EqRhs::End(m, h[n - 1].powi(m as i32) / falling),
         ));
     }
+    eq
+}
 
-    let mut ineq = Vec::new();
-    if with_limits {
-        let len = 1.0 / subdivisions as f64;
-        for (i, &hi) in h.iter().enumerate() {
-            for k in 0..subdivisions {
-                let sub = bernstein::subdivision_matrix(DEG, k as f64 * len, len);
-                // Row r of `sub`: control point r of the sub-interval, over piece i's b.
-                let cp = |r: usize| -> Vec<f64> { (0..NC).map(|c| sub[(r, c)]).collect() };
-                let to_row = |v: Vec<f64>, sign: f64| -> Vec<(usize, f64)> {
-                    v.into_iter()
-                        .enumerate()
-                        .map(|(c, x)| (i * NC + c, sign * x))
-                        .collect()
-                };
-                for r in 0..NC {
-                    for lower in [false, true] {
-                        let sign = if lower { -1.0 } else { 1.0 };
-                        ineq.push(IneqRow {
-                            kind: Kind::Position,
-                            lower,
-                            factor: 1.0,
-                            coeffs: to_row(cp(r), sign),
-                        });
-                    }
-                }
-                // |7 Δc| (1/len) / h <= v  <=>  ±Δc <= v h len / 7.
-                for r in 0..DEG {
-                    let d: Vec<f64> = cp(r + 1).iter().zip(cp(r)).map(|(a, b)| a - b).collect();
-                    for sign in [1.0, -1.0] {
-                        ineq.push(IneqRow {
-                            kind: Kind::Velocity,
-                            lower: false,
-                            factor: hi * len / DEG as f64,
-                            coeffs: to_row(d.clone(), sign),
-                        });
-                    }
-                }
-                // |42 Δ²c| (1/len²) / h² <= a  <=>  ±Δ²c <= a h² len² / 42.
-                for r in 0..DEG - 1 {
-                    let (c0, c1, c2) = (cp(r), cp(r + 1), cp(r + 2));
-                    let d: Vec<f64> = (0..NC).map(|c| c2[c] - 2.0 * c1[c] + c0[c]).collect();
-                    for sign in [1.0, -1.0] {
-                        ineq.push(IneqRow {
-                            kind: Kind::Acceleration,
-                            lower: false,
-                            factor: (hi * len).powi(2) / (DEG * (DEG - 1)) as f64,
-                            coeffs: to_row(d.clone(), sign),
-                        });
-                    }
-                }
+/// The control-point bounds of every kind on each of `subdivisions` sub-intervals per piece.
+fn limit_rows(h: &[f64], subdivisions: usize) -> Vec<IneqRow> {
+    let len = 1.0 / subdivisions as f64;
+    let mut rows = Vec::new();
+    for (i, &hi) in h.iter().enumerate() {
+        for k in 0..subdivisions {
+            let sub = bernstein::subdivision_matrix(DEG, k as f64 * len, len);
+            // Row r of `sub`: control point r of the sub-interval, over piece i's b.
+            let cp: Vec<Vec<f64>> = (0..NC)
+                .map(|r| (0..NC).map(|c| sub[(r, c)]).collect())
+                .collect();
+            let interval = SubInterval { piece: i, cp: &cp };
+            interval.position_rows(&mut rows);
+            // |7 Δc| (1/len) / h <= v  <=>  ±Δc <= v h len / 7.
+            let first: Vec<Vec<f64>> = (0..DEG)
+                .map(|r| cp[r + 1].iter().zip(&cp[r]).map(|(a, b)| a - b).collect())
+                .collect();
+            interval.symmetric_rows(Kind::Velocity, first, hi * len / DEG as f64, &mut rows);
+            // |42 Δ²c| (1/len²) / h² <= a  <=>  ±Δ²c <= a h² len² / 42.
+            let second: Vec<Vec<f64>> = (0..DEG - 1)
+                .map(|r| {
+                    let (c0, c1, c2) = (&cp[r], &cp[r + 1], &cp[r + 2]);
+                    (0..NC).map(|c| c2[c] - 2.0 * c1[c] + c0[c]).collect()
+                })
+                .collect();
+            let factor = (hi * len).powi(2) / (DEG * (DEG - 1)) as f64;
+            interval.symmetric_rows(Kind::Acceleration, second, factor, &mut rows);
+        }
+    }
+    rows
+}
+
+/// One sub-interval of a piece: its control points as rows over the piece's variables.
+struct SubInterval<'a> {
+    piece: usize,
+    cp: &'a [Vec<f64>],
+}
+
+impl SubInterval<'_> {
+    /// `sign * v` over the piece's variables.
+    fn coeffs(&self, v: &[f64], sign: f64) -> Vec<(usize, f64)> {
+        v.iter()
+            .enumerate()
+            .map(|(c, &x)| (self.piece * NC + c, sign * x))
+            .collect()
+    }
+
+    /// `lo <= c_r <= hi` for every control point.
+    fn position_rows(&self, rows: &mut Vec<IneqRow>) {
+        for point in self.cp {
+            for lower in [false, true] {
+                let sign = if lower { -1.0 } else { 1.0 };
+                rows.push(IneqRow {
+                    kind: Kind::Position,
+                    lower,
+                    factor: 1.0,
+                    coeffs: self.coeffs(point, sign),
+                });
             }
         }
     }
-    Qp {
-        nv,
-        hessian,
-        eq,
-        ineq,
+
+    /// `±d <= factor * limit` for each difference `d` of the control points.
+    fn symmetric_rows(
+        &self,
+        kind: Kind,
+        differences: Vec<Vec<f64>>,
+        factor: f64,
+        rows: &mut Vec<IneqRow>,
+    ) {
+        for d in differences {
+            for sign in [1.0, -1.0] {
+                rows.push(IneqRow {
+                    kind,
+                    lower: false,
+                    factor,
+                    coeffs: self.coeffs(&d, sign),
+                });
+            }
+        }
     }
 }
 
@@ -447,34 +488,11 @@ fn solve_joint(
         .collect();
     let n_eq = b.len();
     for row in qp.ineq.iter().filter(|r| kinds.contains(&r.kind)) {
-        b.push(match (row.kind, limits) {
-            (
-                Kind::Position,
-                JointLimits {
-                    position: Some(p), ..
-                },
-            ) => {
-                if row.lower {
-                    -p[j][0]
-                } else {
-                    p[j][1]
-                }
-            }
-            (
-                Kind::Velocity,
-                JointLimits {
-                    velocity: Some(v), ..
-                },
-            ) => row.factor * v[j],
-            (
-                Kind::Acceleration,
-                JointLimits {
-                    acceleration: Some(acc),
-                    ..
-                },
-            ) => row.factor * acc[j],
-            _ => unreachable!("rows of inactive limits are filtered out"),
-        });
+        let [lo, hi] = row
+            .kind
+            .bound(limits, j)
+            .expect("rows of inactive limits are filtered out");
+        b.push(if row.lower { -lo } else { row.factor * hi });
     }
     let mut cones = vec![SupportedConeT::ZeroConeT(n_eq)];
     if b.len() > n_eq {
@@ -532,6 +550,11 @@ mod tests {
     use super::*;
     use crate::traj::reference::{Reference, Rng, max_rel_diff, max_rel_jump};
 
+    /// The curve without limits, at rest at both ends.
+    fn at_rest(w: &[Vec<f64>], h: &[f64]) -> PiecewisePoly {
+        min_snap(w, h, &EndConditions::default(), &MinSnapOptions::default()).expect("solvable")
+    }
+
     #[test]
     fn unconstrained_matches_dense_kkt() {
         let mut rng = Rng::new(21);
@@ -562,13 +585,7 @@ mod tests {
             }
             // Zero end conditions too.
             let zero = vec![vec![0.0; dof]; 3];
-            let p = min_snap(
-                &w,
-                &h,
-                &EndConditions::default(),
-                &MinSnapOptions::default(),
-            )
-            .expect("solvable");
+            let p = at_rest(&w, &h);
             let diff = max_rel_diff(&p, &Reference::solve(&w, &h, 4, &zero, &zero), 4);
             assert!(diff < 1e-8, "n = {n} at rest: {diff:e}");
         }
@@ -579,13 +596,7 @@ mod tests {
         let mut rng = Rng::new(4);
         let w = rng.vectors(7, 3, -2.0, 2.0);
         let h: Vec<f64> = (0..6).map(|_| rng.uniform(0.5, 1.5)).collect();
-        let p = min_snap(
-            &w,
-            &h,
-            &EndConditions::default(),
-            &MinSnapOptions::default(),
-        )
-        .expect("solvable");
+        let p = at_rest(&w, &h);
         let jump6 = max_rel_jump(&p, 6);
         assert!(jump6 < 1e-7, "{jump6:e}");
         assert!(max_rel_jump(&p, 7) > 1e-3);
@@ -715,50 +726,46 @@ mod tests {
             limits,
             subdivisions: 4,
         };
-        // Joint 1 must cover 1 rad in 1 s: impossible below 1 rad/s.
-        let e = min_snap(
-            &w,
-            &h,
-            &ends,
-            &opts(JointLimits {
-                velocity: Some(vec![1.0, 0.5]),
-                acceleration: Some(vec![100.0, 100.0]),
-                ..Default::default()
-            }),
-        )
-        .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "velocity limit 0.5 rad/s on joint 1 infeasible with the given durations"
-        );
-        let e = min_snap(
-            &w,
-            &h,
-            &ends,
-            &opts(JointLimits {
-                acceleration: Some(vec![100.0, 1.0]),
-                ..Default::default()
-            }),
-        )
-        .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "acceleration limit 1 rad/s² on joint 1 infeasible with the given durations"
-        );
-        let e = min_snap(
-            &w,
-            &h,
-            &ends,
-            &opts(JointLimits {
-                position: Some(vec![[-1.0, 1.0], [-1.0, 0.5]]),
-                ..Default::default()
-            }),
-        )
-        .unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "position limit [-1, 0.5] rad on joint 1 infeasible (waypoints[1] = 1 is outside it)"
-        );
+        let error = |limits| {
+            min_snap(&w, &h, &ends, &opts(limits))
+                .unwrap_err()
+                .to_string()
+        };
+        let named = [
+            // Joint 1 must cover 1 rad in 1 s: impossible below 1 rad/s.
+            (
+                JointLimits {
+                    velocity: Some(vec![1.0, 0.5]),
+                    acceleration: Some(vec![100.0, 100.0]),
+                    ..Default::default()
+                },
+                "velocity limit 0.5 rad/s on joint 1 infeasible with the given durations",
+            ),
+            (
+                JointLimits {
+                    acceleration: Some(vec![100.0, 1.0]),
+                    ..Default::default()
+                },
+                "acceleration limit 1 rad/s² on joint 1 infeasible with the given durations",
+            ),
+            (
+                JointLimits {
+                    position: Some(vec![[-1.0, 1.0], [-1.0, 0.5]]),
+                    ..Default::default()
+                },
+                "position limit [-1, 0.5] rad on joint 1 infeasible (waypoints[1] = 1 is outside it)",
+            ),
+            (
+                JointLimits {
+                    velocity: Some(vec![1.0, -1.0]),
+                    ..Default::default()
+                },
+                "velocity limits[1] = -1 must be > 0",
+            ),
+        ];
+        for (limits, message) in named {
+            assert_eq!(error(limits), message);
+        }
         // Each limit alone is feasible here (see limits_hold_between_samples), not both.
         let w3 = [[0.0], [1.0], [0.2], [0.5]];
         let free = min_snap(&w3, &[1.0; 3], &ends, &Default::default()).expect("ok");
@@ -789,14 +796,6 @@ mod tests {
         assert!(
             e.to_string().contains("start_velocity = 3 exceeds it"),
             "{e}"
-        );
-        let bad = opts(JointLimits {
-            velocity: Some(vec![1.0, -1.0]),
-            ..Default::default()
-        });
-        assert_eq!(
-            min_snap(&w, &h, &ends, &bad).unwrap_err().to_string(),
-            "velocity limits[1] = -1 must be > 0"
         );
     }
 }
