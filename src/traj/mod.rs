@@ -16,6 +16,7 @@ mod poly;
 mod proof;
 #[cfg(test)]
 mod reference;
+mod retime;
 mod timing;
 
 use serde::{Deserialize, Serialize};
@@ -28,6 +29,7 @@ pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
 pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, check_sample_count, sample_times};
 pub use proof::{Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven};
+pub use retime::{PhasePoint, RetimeLimits, RetimeOptions, Retimed, retime};
 pub use timing::{Trapezoid, allocate_durations, time_scale};
 
 /// Why a trajectory could not be built or sampled.

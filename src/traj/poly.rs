@@ -120,7 +120,8 @@ impl PiecewisePoly {
         Self::from_normalised(durations, first.dof, first.degree, coeffs, "concatenation")
     }
 
-    fn piece_coeffs(&self, piece: usize, joint: usize) -> &[f64] {
+    /// Normalised coefficients of one piece and joint (`s^k` multiplies entry k).
+    pub(super) fn piece_coeffs(&self, piece: usize, joint: usize) -> &[f64] {
         let n = self.degree + 1;
         let start = (piece * self.dof + joint) * n;
         &self.coeffs[start..start + n]

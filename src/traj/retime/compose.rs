@@ -1,0 +1,54 @@
+//! Polynomial composition: how a retimed piece gets its exact coefficients.
+
+/// Monomial coefficients of `outer(inner(σ))`, `(deg outer)(deg inner) + 1` of them, left in
+/// `acc`; `next` is scratch. Horner's rule on polynomials: no cancellation beyond that of
+/// evaluating `outer` itself.
+pub(super) fn compose_into(outer: &[f64], inner: &[f64], acc: &mut Vec<f64>, next: &mut Vec<f64>) {
+    let inner_degree = inner.len() - 1;
+    acc.clear();
+    acc.push(outer[outer.len() - 1]);
+    for &c in outer.iter().rev().skip(1) {
+        next.clear();
+        next.resize(acc.len() + inner_degree, 0.0);
+        for (i, a) in acc.iter().enumerate() {
+            for (k, r) in inner.iter().enumerate() {
+                next[i + k] += a * r;
+            }
+        }
+        next[0] += c;
+        std::mem::swap(acc, next);
+    }
+}
+
+/// [`compose_into`] returning a new vector.
+pub(super) fn compose(outer: &[f64], inner: &[f64]) -> Vec<f64> {
+    let (mut acc, mut next) = (Vec::new(), Vec::new());
+    compose_into(outer, inner, &mut acc, &mut next);
+    acc
+}
+
+/// `p(σ)` by Horner's rule.
+pub(super) fn horner(p: &[f64], s: f64) -> f64 {
+    p.iter().rev().fold(0.0, |acc, &c| acc * s + c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn composition_matches_evaluation() {
+        let outer = [0.3, -1.2, 2.5, 0.7, -3.1, 1.9];
+        let inner = [0.1, 0.6, 0.3];
+        let c = compose(&outer, &inner);
+        assert_eq!(c.len(), 11);
+        for i in 0..=20 {
+            let s = i as f64 / 20.0;
+            let direct = horner(&outer, horner(&inner, s));
+            assert!((horner(&c, s) - direct).abs() < 1e-14, "{s}");
+        }
+        // A linear inner polynomial is a shift and scale: p(2 + 3σ) for p = σ² is 4 + 12σ + 9σ².
+        assert_eq!(compose(&[0.0, 0.0, 1.0], &[2.0, 3.0]), vec![4.0, 12.0, 9.0]);
+        assert_eq!(compose(&[5.0], &[1.0, 2.0]), vec![5.0]);
+    }
+}
