@@ -201,11 +201,11 @@ proptest! {
         let b: Vec<f64> = a.iter().zip(&delta).map(|(x, d)| x + d).collect();
         let world = CollisionWorld::new(robot.clone(), balls(&obstacles), &[], clearance);
         let report = world.prove_edge(&a, &b, &mut EdgeScratch::default());
-        if let EdgeVerdict::Collides { s, pair } = report.verdict {
+        if let EdgeVerdict::Collides { s, contact } = report.verdict {
             let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + s * (y - x)).collect();
             let d = min_distance(&robot, &obstacles, &[], &q);
             prop_assert!(d < clearance + 1e-9, "reported collision at s = {} is {} m away", s, d);
-            prop_assert!((pair.distance - d).abs() < 1e-9, "pair distance {} vs {}", pair.distance, d);
+            prop_assert!((contact.distance() - d).abs() < 1e-9, "pair distance {} vs {}", contact.distance(), d);
         }
         prop_assume!(report.is_free());
         let (d, at) = dense_edge(&robot, &obstacles, &[], &a, &b);

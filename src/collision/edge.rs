@@ -8,14 +8,25 @@
 //! move, so if cylinder k's margin (distance − clearance) at s0 is m_k ≥ 0, every s with
 //! `w_k |s - s0| ≤ m_k` keeps cylinder k at least the clearance away. An interval [s0, s1]
 //! is therefore free when the free radii of its ends, `min_k m_k / w_k`, add up to its
-//! length. Intervals that are not covered are split at their midpoint, breadth first, so a
-//! collision in the middle of an edge is found after few checks. `Free` is only returned
+//! length.
+//!
+//! The floor is static, so the same w_k bounds how fast cylinder k's height above it changes
+//! (cylinders on the base do not move and have w_k = 0). A checked pair (a, b) of the robot's
+//! own cylinders has its margin m_ab divided by w_ab, the bound on its relative motion derived
+//! in `self_pairs` from the joints between the two cylinders' frames; a curve given only
+//! per-cylinder bounds uses w_a + w_b, which holds for any two moving solids. The free radius
+//! is the smallest m / w over cylinders and pairs.
+//!
+//! Intervals that are not covered are split at their midpoint, breadth first, so a collision
+//! in the middle of an edge is found after few checks. `Free` is only returned
 //! when every s in [0, 1] is covered; floating-point rounding of the margins is the only
 //! slack (≈1e-15 m).
 
 use std::collections::VecDeque;
 
-use super::world::{CollisionWorld, PairDistance, Scratch};
+use super::contact::{Contact, SelfDistance};
+use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds, cylinder_cylinder_distance};
+use super::world::{CollisionWorld, Scratch};
 
 /// Intervals shorter than this fraction of the span are not split further: the edge is then
 /// reported unproven, which callers treat as blocked.
@@ -27,10 +38,11 @@ const MAX_CHECKS: u32 = 1 << 16;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EdgeVerdict {
     Free,
-    /// A configuration at edge parameter `s` is closer than the clearance.
+    /// A configuration at edge parameter `s` is closer than the clearance: the closest
+    /// obstacle or floor contact, else the first self pair found.
     Collides {
         s: f64,
-        pair: PairDistance,
+        contact: Contact,
     },
     /// Neither proven free nor a collision found within the budget (a grazing contact).
     Unproven {
@@ -57,6 +69,9 @@ pub struct EdgeScratch {
     check: Scratch,
     margins: Vec<f64>,
     weights: Vec<f64>,
+    pair_weights: Vec<f64>,
+    /// Per-joint bound on |dq_j| per unit of the parameter.
+    joint_rates: Vec<f64>,
     q: Vec<f64>,
     queue: VecDeque<(f64, f64, f64, f64)>,
     checks: u32,
@@ -65,16 +80,11 @@ pub struct EdgeScratch {
 impl CollisionWorld {
     /// Proves the straight joint-space edge from `a` to `b` free, or finds where it is not.
     pub fn prove_edge(&self, a: &[f64], b: &[f64], scratch: &mut EdgeScratch) -> EdgeReport {
-        scratch.weights.clear();
-        for k in 0..self.cylinder_count() {
-            let w = a
-                .iter()
-                .zip(b)
-                .enumerate()
-                .map(|(j, (x, y))| (y - x).abs() * self.motion_radius(k, j))
-                .sum::<f64>();
-            scratch.weights.push(w);
-        }
+        scratch.joint_rates.clear();
+        scratch
+            .joint_rates
+            .extend(a.iter().zip(b).map(|(x, y)| (y - x).abs()));
+        self.weights_from_joint_rates(scratch);
         self.cover(
             [0.0, 1.0],
             |s, q| q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x))),
@@ -87,7 +97,8 @@ impl CollisionWorld {
     /// `config_at(s, q)` appends the configuration at parameter s to the empty `q`;
     /// `weights[k]` must bound how far any point of cylinder k moves per unit of s anywhere on
     /// the interval (metres per unit). The cover argument of the module comment then applies
-    /// unchanged: an edge is the case `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1].
+    /// unchanged: an edge is the case `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1]. Self pairs
+    /// use `weights[a] + weights[b]`; [`Self::prove_curve_by_joint_rates`] is tighter.
     pub fn prove_curve(
         &self,
         span: [f64; 2],
@@ -97,7 +108,44 @@ impl CollisionWorld {
     ) -> EdgeReport {
         scratch.weights.clear();
         scratch.weights.extend_from_slice(weights);
+        scratch.pair_weights.clear();
+        scratch
+            .pair_weights
+            .extend(self.checked_pairs().map(|[a, b]| weights[a] + weights[b]));
         self.cover(span, config_at, scratch)
+    }
+
+    /// Proves a joint-space curve free over `span` when joint j changes by at most
+    /// `joint_rates[j]` per unit of s anywhere on it; the weights of cylinders and self pairs
+    /// follow as for an edge.
+    pub fn prove_curve_by_joint_rates(
+        &self,
+        span: [f64; 2],
+        config_at: impl FnMut(f64, &mut Vec<f64>),
+        joint_rates: &[f64],
+        scratch: &mut EdgeScratch,
+    ) -> EdgeReport {
+        scratch.joint_rates.clear();
+        scratch.joint_rates.extend_from_slice(joint_rates);
+        self.weights_from_joint_rates(scratch);
+        self.cover(span, config_at, scratch)
+    }
+
+    /// `scratch.weights` and `scratch.pair_weights` from `scratch.joint_rates`.
+    fn weights_from_joint_rates(&self, scratch: &mut EdgeScratch) {
+        let rates = &scratch.joint_rates;
+        scratch.weights.clear();
+        scratch.weights.extend((0..self.cylinder_count()).map(|k| {
+            rates
+                .iter()
+                .enumerate()
+                .map(|(j, r)| r * self.motion_radius(k, j))
+                .sum::<f64>()
+        }));
+        scratch.pair_weights.clear();
+        scratch
+            .pair_weights
+            .extend(self.pairs().iter().map(|pair| pair.weight(rates)));
     }
 
     /// The cover search over `span`, with `scratch.weights` already set.
@@ -118,11 +166,21 @@ impl CollisionWorld {
         let verdict = 'search: {
             let r0 = match radius_at(span[0], scratch) {
                 Ok(r) => r,
-                Err(pair) => break 'search EdgeVerdict::Collides { s: span[0], pair },
+                Err(contact) => {
+                    break 'search EdgeVerdict::Collides {
+                        s: span[0],
+                        contact,
+                    };
+                }
             };
             let r1 = match radius_at(span[1], scratch) {
                 Ok(r) => r,
-                Err(pair) => break 'search EdgeVerdict::Collides { s: span[1], pair },
+                Err(contact) => {
+                    break 'search EdgeVerdict::Collides {
+                        s: span[1],
+                        contact,
+                    };
+                }
             };
             scratch.queue.clear();
             scratch.queue.push_back((span[0], r0, span[1], r1));
@@ -139,7 +197,7 @@ impl CollisionWorld {
                         scratch.queue.push_back((s0, r0, mid, rm));
                         scratch.queue.push_back((mid, rm, s1, r1));
                     }
-                    Err(pair) => break 'search EdgeVerdict::Collides { s: mid, pair },
+                    Err(contact) => break 'search EdgeVerdict::Collides { s: mid, contact },
                 }
             }
             EdgeVerdict::Free
@@ -151,21 +209,43 @@ impl CollisionWorld {
     }
 
     /// Free radius, in curve parameter, around the configuration in `scratch.q`; the
-    /// colliding pair (with its true distance) when it is closer than the clearance.
-    fn free_radius(&self, scratch: &mut EdgeScratch) -> Result<f64, PairDistance> {
+    /// contact (with its true distance) when it is closer than the clearance.
+    ///
+    /// A self pair only needs its exact distance when its capsule bound could shorten the
+    /// radius found so far; the bracket stops as soon as it cannot.
+    fn free_radius(&self, scratch: &mut EdgeScratch) -> Result<f64, Contact> {
         scratch.checks += 1;
-        let worst = self.cylinder_margins(&scratch.q, &mut scratch.check, &mut scratch.margins);
-        if let Some(pair) = worst.filter(|w| w.distance < 0.0) {
-            return Err(PairDistance {
-                distance: pair.distance + self.clearance(),
-                ..pair
-            });
+        let clearance = self.clearance();
+        let cylinders = self.pose_cylinders(&scratch.q, &mut scratch.check);
+        let worst = self.static_margins(cylinders, &mut scratch.margins);
+        if let Some(contact) = worst.filter(|w| self.margin(w) < 0.0) {
+            return Err(contact);
         }
-        Ok(scratch
+        let mut radius = scratch
             .margins
             .iter()
             .zip(&scratch.weights)
             .map(|(m, w)| if *w > 0.0 { m / w } else { f64::INFINITY })
-            .fold(f64::INFINITY, f64::min))
+            .fold(f64::INFINITY, f64::min);
+        for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {
+            let [a, b] = pair.cylinders;
+            let (ca, cb) = (&cylinders[a], &cylinders[b]);
+            // Past this distance the pair neither collides nor shortens the radius.
+            let enough = clearance + if w > 0.0 { radius * w } else { 0.0 };
+            if capsule_lower_bound(ca, cb) >= enough {
+                continue;
+            }
+            let (lower, _) = cylinder_cylinder_bounds(ca, cb, enough, clearance);
+            if lower < clearance {
+                return Err(Contact::SelfPair(SelfDistance {
+                    cylinders: [a, b],
+                    distance: cylinder_cylinder_distance(ca, cb),
+                }));
+            }
+            if w > 0.0 {
+                radius = radius.min((lower - clearance) / w);
+            }
+        }
+        Ok(radius)
     }
 }

@@ -1,11 +1,18 @@
-//! Exact distances between the robot's solid cylinders and solid obstacles; configuration
-//! checks and proven-free joint-space edges.
+//! Exact distances between the robot's solid cylinders and solid obstacles, the floor and each
+//! other; configuration checks and proven-free joint-space edges.
 
+mod check;
+mod contact;
 pub mod distance;
 mod edge;
+mod margins;
+mod self_pairs;
 mod shapes;
 mod world;
 
+pub use check::CheckReport;
+pub use contact::{Contact, FloorDistance, PairDistance, SelfDistance};
 pub use edge::{EdgeReport, EdgeScratch, EdgeVerdict};
+pub use self_pairs::allowed_pairs;
 pub use shapes::{Ball, Obstacle, PosedCylinder};
-pub use world::{CheckReport, CollisionWorld, PairDistance, Scratch, balls};
+pub use world::{CollisionWorld, Scratch, WorldOptions, balls};

@@ -5,7 +5,7 @@ use super::config::PlannerConfig;
 use super::events::{Event, EventLog, NO_NODE, Outcome};
 use super::nearest::NearestIndex;
 use super::search::{Failure, Prover, Sampler, SearchResult, SearchStats, branch};
-use crate::collision::{CollisionWorld, EdgeVerdict};
+use crate::collision::{CollisionWorld, Contact, EdgeVerdict};
 
 fn unit(v: &[f64]) -> Vec<f64> {
     let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -31,9 +31,12 @@ fn seed_gap(q: &[f64], goal: &[f64]) -> f64 {
 /// Fills an event's blocking fields from an edge verdict; returns the outcome.
 pub(super) fn rejection(verdict: &EdgeVerdict, event: &mut Event) -> Outcome {
     match verdict {
-        EdgeVerdict::Collides { pair, .. } => {
-            event.cylinder = pair.cylinder as u16;
-            event.obstacle = pair.obstacle as u32;
+        EdgeVerdict::Collides { contact, .. } => {
+            event.cylinder = contact.cylinder() as u16;
+            event.obstacle = match contact {
+                Contact::Obstacle(pair) => pair.obstacle as u32,
+                Contact::Floor(_) | Contact::SelfPair(_) => u32::MAX,
+            };
             Outcome::Blocked
         }
         EdgeVerdict::Unproven { .. } => Outcome::Unproven,

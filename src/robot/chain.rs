@@ -49,7 +49,8 @@ impl Axis {
 /// A solid cylinder bounding part of a link, on one axis of a link frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LinkCylinder {
-    /// 1-based link frame, as in the seed's table.
+    /// 1-based link frame, as in the seed's table; 0 is the base frame (static: a pedestal or
+    /// column that no joint moves).
     pub frame: usize,
     pub axis: Axis,
     pub from: f64,
@@ -65,6 +66,9 @@ pub struct Robot {
     pub base: Pose,
     pub links: Vec<Link>,
     pub cylinders: Vec<LinkCylinder>,
+    /// Cylinder pairs (0-based) never checked against each other; `None`: derived, the pairs
+    /// closer than the clearance at q = 0 are allowed.
+    pub allowed_pairs: Option<Vec<[usize; 2]>>,
 }
 
 /// Base pose from a translation and roll/pitch/yaw (rotation Z(yaw) Y(pitch) X(roll)).
@@ -141,6 +145,14 @@ impl Robot {
             Convention::Modified => frames[joint],
             Convention::Standard if joint == 0 => self.base,
             Convention::Standard => frames[joint - 1],
+        }
+    }
+
+    /// World pose of frame `frame` (1-based; 0 is the base) among the link frames `frames`.
+    pub fn frame_pose<'p>(&'p self, frames: &'p [Pose], frame: usize) -> &'p Pose {
+        match frame {
+            0 => &self.base,
+            f => &frames[f - 1],
         }
     }
 

@@ -222,6 +222,7 @@ fn build_robot(
         base: base_pose,
         links: chain,
         cylinders: bodies,
+        allowed_pairs: None,
     })
 }
 

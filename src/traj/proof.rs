@@ -7,13 +7,13 @@
 //! divided by that. Every instant of [0, T] is covered, so `Free` is a proof, not a sample.
 
 use super::{EndConditions, Method, PiecewisePoly, TrajError, allocate_durations, time_scale};
-use crate::collision::{CollisionWorld, EdgeScratch, EdgeVerdict, PairDistance};
+use crate::collision::{CollisionWorld, Contact, EdgeScratch, EdgeVerdict};
 
 /// What proving a trajectory found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectoryProof {
-    /// The first piece that is not proven free, with the instant and the pair.
-    pub blocked: Option<(usize, f64, Option<PairDistance>)>,
+    /// The first piece that is not proven free, with the instant and the contact.
+    pub blocked: Option<(usize, f64, Option<Contact>)>,
     pub checks: u64,
 }
 
@@ -45,9 +45,9 @@ pub fn prove_trajectory(world: &CollisionWorld, traj: &PiecewisePoly) -> Traject
         checks += u64::from(report.checks);
         match report.verdict {
             EdgeVerdict::Free => {}
-            EdgeVerdict::Collides { s, pair } => {
+            EdgeVerdict::Collides { s, contact } => {
                 return TrajectoryProof {
-                    blocked: Some((piece, s, Some(pair))),
+                    blocked: Some((piece, s, Some(contact))),
                     checks,
                 };
             }

@@ -8,6 +8,7 @@
 #![allow(dead_code)]
 
 pub mod binary;
+pub mod world;
 
 use armviz::collision::Ball;
 use armviz::robot::{Axis, Convention, Robot};
@@ -64,7 +65,11 @@ pub fn solids(robot: &Robot, q: &[f64]) -> Vec<Solid> {
         .cylinders
         .iter()
         .map(|c| {
-            let f = &frames[c.frame - 1];
+            // Frame 0 is the base.
+            let f = &match c.frame {
+                0 => robot.base.to_homogeneous(),
+                k => frames[k - 1],
+            };
             let col = match c.axis {
                 Axis::X => 0,
                 Axis::Y => 1,

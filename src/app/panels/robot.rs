@@ -313,6 +313,7 @@ impl RobotEditor {
             base: pose_from_rpy([base[0], base[1], base[2]], [base[3], base[4], base[5]]),
             links,
             cylinders,
+            allowed_pairs: None,
         };
         let text = toml::to_string(&robot_table(&robot)).map_err(|e| Problem {
             spot: None,

@@ -1,0 +1,153 @@
+//! The hot path: is a configuration free, and how much margin does each constraint have.
+//!
+//! Cylinder–obstacle pairs are pruned by bounding spheres, self pairs by their capsules (a
+//! lower bound); the exact distances finish only the pairs that can still matter, so the
+//! results are the same as checking every pair exactly.
+
+use super::contact::{Contact, FloorDistance, PairDistance, SelfDistance};
+use super::distance::{
+    capsule_lower_bound, cylinder_cylinder_distance, cylinder_floor_height,
+    cylinder_obstacle_distance, cylinders_at_least,
+};
+use super::shapes::PosedCylinder;
+use super::world::{CollisionWorld, Scratch};
+
+impl CollisionWorld {
+    /// Per-cylinder smallest distance to the static world (active obstacles and, for moving
+    /// cylinders, the floor) minus the clearance, written to `margins` (one per cylinder).
+    /// Returns the contact with the smallest margin over those and the checked self pairs.
+    pub fn cylinder_margins(
+        &self,
+        q: &[f64],
+        scratch: &mut Scratch,
+        margins: &mut [f64],
+    ) -> Option<Contact> {
+        let cylinders = self.pose_cylinders(q, scratch);
+        let worst = self.static_margins(cylinders, margins);
+        let Some(closest_pair) = self.closest_pair(cylinders) else {
+            return worst;
+        };
+        match worst {
+            Some(w) if self.margin(&w) <= closest_pair.distance - self.clearance() => Some(w),
+            _ => Some(Contact::SelfPair(closest_pair)),
+        }
+    }
+
+    /// True when every cylinder keeps the clearance from every active obstacle, the floor and
+    /// every checked cylinder of its own.
+    pub fn is_free(&self, q: &[f64], scratch: &mut Scratch) -> bool {
+        let clearance = self.clearance();
+        let floor = self.options().floor;
+        let cylinders = self.pose_cylinders(q, scratch);
+        let static_free = cylinders.iter().zip(self.slots()).all(|(cylinder, slot)| {
+            if let Some(z) = floor
+                && !slot.is_static()
+                && cylinder_floor_height(cylinder, z) < clearance
+            {
+                return false;
+            }
+            let (centre, reach) = cylinder.bounding_sphere();
+            self.active_obstacles().all(|(_, obstacle)| {
+                let (c, r) = obstacle.bounding_sphere();
+                let bound = reach + r + clearance;
+                (c - centre).norm_squared() >= bound * bound
+                    || cylinder_obstacle_distance(cylinder, obstacle) >= clearance
+            })
+        });
+        static_free
+            && self.pairs().iter().all(|pair| {
+                let [a, b] = pair.cylinders;
+                capsule_lower_bound(&cylinders[a], &cylinders[b]) >= clearance
+                    || cylinders_at_least(&cylinders[a], &cylinders[b], clearance)
+            })
+    }
+
+    /// The margin of a contact: its distance minus the clearance.
+    pub(super) fn margin(&self, contact: &Contact) -> f64 {
+        contact.distance() - self.clearance()
+    }
+
+    /// Margins against the static world (see [`Self::cylinder_margins`]); the worst contact.
+    pub(super) fn static_margins(
+        &self,
+        cylinders: &[PosedCylinder],
+        margins: &mut [f64],
+    ) -> Option<Contact> {
+        let clearance = self.clearance();
+        let floor = self.options().floor;
+        let mut worst: Option<(Contact, f64)> = None;
+        for (k, ((cylinder, slot), margin)) in cylinders
+            .iter()
+            .zip(self.slots())
+            .zip(margins.iter_mut())
+            .enumerate()
+        {
+            let mut contact = self.nearest_obstacle(k, cylinder).map(Contact::Obstacle);
+            let mut least = contact.map_or(f64::INFINITY, |c| c.distance() - clearance);
+            if let Some(z) = floor
+                && !slot.is_static()
+            {
+                let height = cylinder_floor_height(cylinder, z);
+                if height - clearance < least {
+                    least = height - clearance;
+                    contact = Some(Contact::Floor(FloorDistance {
+                        cylinder: k,
+                        height,
+                    }));
+                }
+            }
+            *margin = least;
+            if let Some(c) = contact
+                && worst.is_none_or(|(_, m)| least < m)
+            {
+                worst = Some((c, least));
+            }
+        }
+        worst.map(|(c, _)| c)
+    }
+
+    /// The exact nearest active obstacle of cylinder `k`. Obstacles whose bounding spheres
+    /// are already farther than the best so far are skipped without the exact distance.
+    fn nearest_obstacle(&self, k: usize, cylinder: &PosedCylinder) -> Option<PairDistance> {
+        let (centre, reach) = cylinder.bounding_sphere();
+        let mut best: Option<PairDistance> = None;
+        for (j, obstacle) in self.active_obstacles() {
+            let best_distance = best.map_or(f64::INFINITY, |b| b.distance);
+            let (c, r) = obstacle.bounding_sphere();
+            let bound = best_distance + reach + r;
+            if bound < f64::INFINITY && (c - centre).norm_squared() >= bound * bound {
+                continue;
+            }
+            let distance = cylinder_obstacle_distance(cylinder, obstacle);
+            if distance < best_distance {
+                best = Some(PairDistance {
+                    cylinder: k,
+                    obstacle: j,
+                    distance,
+                });
+            }
+        }
+        best
+    }
+
+    /// The exact closest checked self pair; pairs whose capsules are already farther than the
+    /// best so far are skipped.
+    pub(super) fn closest_pair(&self, cylinders: &[PosedCylinder]) -> Option<SelfDistance> {
+        let mut best: Option<SelfDistance> = None;
+        for pair in self.pairs() {
+            let [a, b] = pair.cylinders;
+            let best_distance = best.map_or(f64::INFINITY, |s| s.distance);
+            if capsule_lower_bound(&cylinders[a], &cylinders[b]) >= best_distance {
+                continue;
+            }
+            let distance = cylinder_cylinder_distance(&cylinders[a], &cylinders[b]);
+            if distance < best_distance {
+                best = Some(SelfDistance {
+                    cylinders: [a, b],
+                    distance,
+                });
+            }
+        }
+        best
+    }
+}

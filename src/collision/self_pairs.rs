@@ -1,0 +1,146 @@
+//! Which pairs of the robot's own cylinders are checked, and how fast a pair's distance can
+//! change when the joints move.
+//!
+//! Pairs on one frame are one rigid body and never checked. Of the others, the robot's
+//! `allowed_pairs` are left out, or without that list every pair closer than the clearance at
+//! q = 0 (the cylinders of a joint housing that touch by design).
+//!
+//! Motion bound. Frame f (1-based, 0 the base) is moved by the joints j < f (0-based), in
+//! modified and standard DH alike. For cylinders a on frame fa and b on frame fb > fa, the pose
+//! of b seen from a is the product of the link transforms fa+1..fb, so only the joints
+//! j in [fa, fb) move one relative to the other. Pick any frame m in [fa, fb] as reference:
+//! seen from it, a moves by the joints in [fa, m) and b by those in [m, fb), and a point x
+//! turning about joint j's axis at rate |q̇_j| moves at most |q̇_j| dist(x, axis_j). The
+//! distance of two moving solids changes no faster than the sum of their points' speeds
+//! (move both closest points with their bodies: the distance can grow or shrink by no more),
+//! so for a change Δq along a straight edge, with
+//!   Ra_j ≥ dist(points of a, axis of joint j) = (chain lengths from frame fa to the frame
+//!          whose origin lies on axis j) + a's reach from its frame origin, and
+//!   Rb_j ≥ dist(points of b, axis of joint j) (the world's per-cylinder motion radius),
+//! the pair's distance moves by at most
+//!   w_ab = min over m in [fa, fb] of Σ_{j in [fa, m)} |Δq_j| Ra_j + Σ_{j in [m, fb)} |Δq_j| Rb_j
+//! per unit of edge parameter. Joints below fa move both together and do not count. The
+//! bounds hold for every configuration, so w_ab holds along the whole edge.
+
+use super::distance::cylinder_cylinder_distance;
+use super::world::CollisionWorld;
+use crate::robot::{Convention, Robot};
+
+/// A checked pair and the radii of its motion bound.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct CheckedPair {
+    /// 0-based cylinder indices, the lower first.
+    pub cylinders: [usize; 2],
+    /// The first joint that moves one cylinder relative to the other; the radii cover the
+    /// joints from here to the upper frame.
+    first_joint: usize,
+    /// Ra_j and Rb_j of the module comment for those joints ("a" the cylinder on the lower
+    /// frame, "b" the one on the higher).
+    lower_radius: Vec<f64>,
+    upper_radius: Vec<f64>,
+}
+
+impl CheckedPair {
+    /// The module comment's w_ab for joint changes (or speeds) `delta` (absolute values).
+    pub fn weight(&self, delta: &[f64]) -> f64 {
+        let moving = &delta[self.first_joint..self.first_joint + self.upper_radius.len()];
+        (0..=moving.len())
+            .map(|split| {
+                let by_lower: f64 = moving[..split]
+                    .iter()
+                    .zip(&self.lower_radius)
+                    .map(|(v, r)| v * r)
+                    .sum();
+                let by_upper: f64 = moving[split..]
+                    .iter()
+                    .zip(&self.upper_radius[split..])
+                    .map(|(v, r)| v * r)
+                    .sum();
+                by_lower + by_upper
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The 1-based frame whose origin lies on joint `joint`'s axis (0 is the base).
+pub(super) fn axis_frame(convention: Convention, joint: usize) -> usize {
+    match convention {
+        // Joint j turns frame j+1 about its own z.
+        Convention::Modified => joint + 1,
+        // Joint j turns about frame j's z (the base's for j = 0).
+        Convention::Standard => joint,
+    }
+}
+
+/// Upper bound on the distance between the origins of frames `from` ≤ `to` (1-based, 0 the
+/// base), over every configuration: the lengths of the link translations between them.
+pub(super) fn chain_length(robot: &Robot, from: usize, to: usize) -> f64 {
+    robot.links[from.min(to)..to]
+        .iter()
+        .map(|l| l.a.hypot(l.d))
+        .sum()
+}
+
+/// Bound on the distance of a cylinder's points from its frame's origin.
+pub(super) fn reach(from: f64, to: f64, radius: f64) -> f64 {
+    from.abs().max(to.abs()).hypot(radius)
+}
+
+/// Pairs on different frames of `robot`, lower index first.
+fn pairs_on_different_frames(robot: &Robot) -> impl Iterator<Item = [usize; 2]> + '_ {
+    let cylinders = &robot.cylinders;
+    (0..cylinders.len()).flat_map(move |a| {
+        (a + 1..cylinders.len())
+            .filter(move |&b| cylinders[a].frame != cylinders[b].frame)
+            .map(move |b| [a, b])
+    })
+}
+
+/// The pairs on different frames that are not checked: `robot.allowed_pairs` when given,
+/// else those closer than `clearance` at q = 0.
+pub fn allowed_pairs(robot: &Robot, clearance: f64) -> Vec<[usize; 2]> {
+    let candidates = pairs_on_different_frames(robot);
+    match &robot.allowed_pairs {
+        Some(list) => candidates
+            .filter(|[a, b]| list.iter().any(|p| p == &[*a, *b] || p == &[*b, *a]))
+            .collect(),
+        None => {
+            let world = CollisionWorld::new(robot.clone(), Vec::new(), &[], clearance);
+            let mut scratch = Default::default();
+            let posed = world.pose_cylinders(&vec![0.0; robot.dof()], &mut scratch);
+            candidates
+                .filter(|&[a, b]| cylinder_cylinder_distance(&posed[a], &posed[b]) < clearance)
+                .collect()
+        }
+    }
+}
+
+/// Every checked pair of the world's robot with its motion-bound radii.
+pub(super) fn checked_pairs(world: &CollisionWorld, allowed: &[[usize; 2]]) -> Vec<CheckedPair> {
+    let robot = world.robot();
+    pairs_on_different_frames(robot)
+        .filter(|pair| !allowed.contains(pair))
+        .map(|[a, b]| {
+            let (lower, upper) = if robot.cylinders[a].frame < robot.cylinders[b].frame {
+                (a, b)
+            } else {
+                (b, a)
+            };
+            let low = &robot.cylinders[lower];
+            let high_frame = robot.cylinders[upper].frame;
+            let joints = low.frame..high_frame;
+            let low_reach = reach(low.from, low.to, low.radius);
+            CheckedPair {
+                cylinders: [a, b],
+                first_joint: low.frame,
+                lower_radius: joints
+                    .clone()
+                    .map(|j| {
+                        chain_length(robot, low.frame, axis_frame(robot.convention, j)) + low_reach
+                    })
+                    .collect(),
+                upper_radius: joints.map(|j| world.motion_radius(upper, j)).collect(),
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,595 @@
+//! The physical world (floor, base column, self-collision) against the independent models of
+//! `common` and parry3d: configuration checks, the Puma's checked pairs, the motion bound of
+//! self pairs and proven edges under a dense check.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use armviz::collision::{
+    Ball, CollisionWorld, Contact, EdgeScratch, EdgeVerdict, FloorDistance, PairDistance, Scratch,
+    SelfDistance, WorldOptions, balls,
+};
+use armviz::robot::{Axis, LinkCylinder, Robot};
+use armviz::scene::builtin_robot;
+use common::world::{rim_floor_height, sampled_floor_height, solid_distance, solids_at_least};
+use common::{DENSE_STEP, Solid, min_distance, solids};
+use parry3d::math::{Pose, Rotation, Vec3};
+use parry3d::shape::Cylinder as PCylinder;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const CLEARANCE: f64 = 0.01;
+/// The base column of CONTRACT.md: world z from 0 to 0.40 m.
+const COLUMN: LinkCylinder = LinkCylinder {
+    frame: 0,
+    axis: Axis::Z,
+    from: -0.62,
+    to: -0.22,
+    radius: 0.10,
+};
+const COLUMN_INDEX: usize = 8;
+
+/// The built-in Puma560 with its base column as cylinder 8. The scene layer does not accept
+/// frame 0 in robot files yet; until `puma560.toml` carries the column it is added here.
+fn puma() -> Robot {
+    let mut robot = builtin_robot();
+    match robot.cylinders.get(COLUMN_INDEX) {
+        Some(c) => assert_eq!(*c, COLUMN),
+        None => robot.cylinders.push(COLUMN),
+    }
+    robot
+}
+
+fn physical(robot: Robot, obstacles: &[Ball]) -> CollisionWorld {
+    CollisionWorld::new(robot, balls(obstacles), &[], CLEARANCE).with_world(WorldOptions::PHYSICAL)
+}
+
+fn random_q(rng: &mut ChaCha8Rng) -> Vec<f64> {
+    (0..6).map(|_| rng.random_range(-PI..PI)).collect()
+}
+
+fn random_balls(n: usize, rng: &mut ChaCha8Rng) -> Vec<Ball> {
+    (0..n)
+        .map(|_| Ball {
+            center: [
+                rng.random_range(-0.9..0.9),
+                rng.random_range(-0.9..0.9),
+                rng.random_range(0.1..1.4),
+            ],
+            radius: rng.random_range(0.03..0.1),
+        })
+        .collect()
+}
+
+/// The pairs on different frames that are at least the clearance apart at q = 0, by the
+/// independent distance.
+fn independently_checked_pairs(robot: &Robot) -> Vec<[usize; 2]> {
+    let solids = solids(robot, &[0.0; 6]);
+    let n = robot.cylinders.len();
+    (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| [a, b]))
+        .filter(|&[a, b]| robot.cylinders[a].frame != robot.cylinders[b].frame)
+        .filter(|&[a, b]| solids_at_least(&solids[a], &solids[b], CLEARANCE))
+        .collect()
+}
+
+#[test]
+fn the_puma_checks_16_arm_pairs_and_the_column_against_every_arm_cylinder() {
+    let robot = puma();
+    let world = physical(robot.clone(), &[]);
+    let checked: Vec<[usize; 2]> = world.checked_pairs().collect();
+    let (column, arm): (Vec<[usize; 2]>, Vec<[usize; 2]>) =
+        checked.iter().partition(|p| p[1] == COLUMN_INDEX);
+    assert_eq!(
+        arm.len(),
+        16,
+        "arm pairs {arm:?}, allowed {:?}",
+        world.allowed_pairs()
+    );
+    assert_eq!(column.len(), 8, "{column:?}");
+    assert_eq!(checked.len(), 24);
+    assert_eq!(checked, independently_checked_pairs(&robot));
+    // The allowed ones are the touching joint housings: 36 pairs, 2 on one frame, 24 checked.
+    assert_eq!(world.allowed_pairs().len(), 10);
+    // The column stands on the floor: world z from 0 to 0.40 m.
+    let column = solids(&robot, &[0.0; 6])[COLUMN_INDEX];
+    assert!(column.a.z.abs() < 1e-15 && (column.b.z - 0.40).abs() < 1e-15);
+}
+
+#[test]
+fn an_explicit_allowed_list_replaces_the_derived_one() {
+    let mut robot = puma();
+    robot.allowed_pairs = Some(vec![[8, 0], [1, 3]]);
+    let world = physical(robot, &[]);
+    assert_eq!(world.allowed_pairs(), &[[0, 8], [1, 3]]);
+    // 36 pairs, 2 on one frame, 2 allowed.
+    assert_eq!(world.checked_pairs().count(), 32);
+}
+
+struct Independent {
+    balls: f64,
+    floor: f64,
+    self_distance: f64,
+    violations: usize,
+}
+
+fn independent_check(
+    robot: &Robot,
+    obstacles: &[Ball],
+    pairs: &[[usize; 2]],
+    q: &[f64],
+) -> Independent {
+    let solids = solids(robot, q);
+    let mut violations = 0;
+    for s in &solids {
+        for ball in obstacles {
+            violations += usize::from(common::solid_ball_distance(s, ball) < CLEARANCE);
+        }
+    }
+    let mut floor = f64::INFINITY;
+    for (s, c) in solids.iter().zip(&robot.cylinders) {
+        if c.frame != 0 {
+            let h = sampled_floor_height(s, 0.0);
+            violations += usize::from(h < CLEARANCE);
+            floor = floor.min(h);
+        }
+    }
+    let mut self_distance = f64::INFINITY;
+    for &[a, b] in pairs {
+        let d = solid_distance(&solids[a], &solids[b], 1e-7);
+        violations += usize::from(d < CLEARANCE);
+        self_distance = self_distance.min(d);
+    }
+    Independent {
+        balls: min_distance(robot, obstacles, &[], q),
+        floor,
+        self_distance,
+        violations,
+    }
+}
+
+#[test]
+fn random_configurations_agree_with_the_independent_model() {
+    let robot = puma();
+    let pairs = independently_checked_pairs(&robot);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let mut scratch = Scratch::default();
+    let (mut colliding, mut by_floor, mut by_self) = (0, 0, 0);
+    for round in 0..300 {
+        let obstacles = random_balls(round % 5, &mut rng);
+        let world = physical(robot.clone(), &obstacles);
+        let q = random_q(&mut rng);
+        let report = world.check(&q);
+        let theirs = independent_check(&robot, &obstacles, &pairs, &q);
+        let floor = report.floor_distance().expect("the floor is on");
+        let self_distance = report.self_distance().expect("self-collision is on");
+        assert!(
+            (floor - theirs.floor).abs() < 1e-6,
+            "q {q:?}: floor {floor} vs {}",
+            theirs.floor
+        );
+        assert!(
+            (self_distance - theirs.self_distance).abs() < 1e-6,
+            "q {q:?}: self {self_distance} vs {}",
+            theirs.self_distance
+        );
+        if let Some(d) = report.min_distance() {
+            assert!((d - theirs.balls).abs() < 1e-12);
+        }
+        let collides = theirs.balls < CLEARANCE
+            || theirs.floor < CLEARANCE
+            || theirs.self_distance < CLEARANCE;
+        assert_eq!(report.collides(), collides, "q {q:?}");
+        assert_eq!(world.is_free(&q, &mut scratch), !collides, "q {q:?}");
+        assert_eq!(report.violations.len(), theirs.violations, "q {q:?}");
+        colliding += usize::from(collides);
+        by_floor += usize::from(theirs.floor < CLEARANCE);
+        by_self += usize::from(theirs.self_distance < CLEARANCE);
+    }
+    // Both outcomes, and both new kinds of contact, are exercised.
+    assert!((50..250).contains(&colliding), "{colliding} of 300 collide");
+    assert!(
+        by_floor > 20 && by_self > 20,
+        "floor {by_floor}, self {by_self}"
+    );
+}
+
+/// parry3d's distance of two of our cylinders (its cylinder is centred on its local y axis).
+fn parry_distance(a: &Solid, b: &Solid) -> f64 {
+    let shape = |s: &Solid| {
+        let axis = s.b - s.a;
+        let centre = (s.a + s.b) * 0.5;
+        let to = Vec3::new(axis.x as f32, axis.y as f32, axis.z as f32).normalize();
+        let pose = Pose::from_parts(
+            Vec3::new(centre.x as f32, centre.y as f32, centre.z as f32),
+            Rotation::from_rotation_arc(Vec3::Y, to),
+        );
+        (
+            pose,
+            PCylinder::new(0.5 * axis.norm() as f32, s.radius as f32),
+        )
+    };
+    let (pa, ca) = shape(a);
+    let (pb, cb) = shape(b);
+    parry3d::query::distance(&pa, &ca, &pb, &cb)
+        .expect("supported pair")
+        .distance as f64
+}
+
+/// parry3d's GJK runs in f32 and stops at a relative gap of about 1e-3, or earlier when f32
+/// rounding stalls it (up to 0.7 % seen, confirmed against the alternating projections).
+fn parry_tolerance(d: f64) -> f64 {
+    1e-2 * d + 1e-4
+}
+
+#[test]
+fn random_configurations_agree_with_parry_within_its_f32_tolerance() {
+    let robot = puma();
+    let world = physical(robot.clone(), &[]);
+    let pairs: Vec<[usize; 2]> = world.checked_pairs().collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut decided = 0;
+    for _ in 0..300 {
+        let q = random_q(&mut rng);
+        let report = world.check(&q);
+        let solids = solids(&robot, &q);
+        let parry = pairs
+            .iter()
+            .map(|&[a, b]| parry_distance(&solids[a], &solids[b]))
+            .fold(f64::INFINITY, f64::min);
+        let ours = report.self_distance().expect("on");
+        assert!(
+            (ours - parry).abs() <= parry_tolerance(ours),
+            "q {q:?}: ours {ours}, parry {parry}"
+        );
+        if (parry - CLEARANCE).abs() > parry_tolerance(parry) {
+            decided += 1;
+            let theirs = parry < CLEARANCE;
+            let self_hit = report
+                .violations
+                .iter()
+                .any(|v| matches!(v, Contact::SelfPair(_)));
+            assert_eq!(self_hit, theirs, "q {q:?}");
+        }
+    }
+    assert!(decided > 250);
+}
+
+#[test]
+fn the_balls_only_model_ignores_floor_and_self() {
+    let robot = puma();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let pairs = independently_checked_pairs(&robot);
+    let balls_only = CollisionWorld::new(robot.clone(), Vec::new(), &[], CLEARANCE);
+    assert_eq!(balls_only.options(), WorldOptions::BALLS_ONLY);
+    let world = physical(robot.clone(), &[]);
+    let mut scratch = Scratch::default();
+    let mut physical_hits = 0;
+    for _ in 0..100 {
+        let q = random_q(&mut rng);
+        let report = balls_only.check(&q);
+        assert_eq!(report.floor_distance(), None);
+        assert_eq!(report.self_distance(), None);
+        assert!(!report.collides());
+        assert!(balls_only.is_free(&q, &mut scratch));
+        let theirs = independent_check(&robot, &[], &pairs, &q);
+        let hit = theirs.floor < CLEARANCE || theirs.self_distance < CLEARANCE;
+        assert_eq!(world.check(&q).collides(), hit);
+        physical_hits += usize::from(hit);
+    }
+    assert!(physical_hits > 10);
+    // Each switch on its own.
+    let floor_only =
+        CollisionWorld::new(robot.clone(), Vec::new(), &[], CLEARANCE).with_world(WorldOptions {
+            floor: Some(0.0),
+            self_collision: false,
+        });
+    assert_eq!(floor_only.checked_pairs().count(), 0);
+    let q_down = (0..)
+        .map(|_| random_q(&mut rng))
+        .find(|q| floor_only.check(q).floor_distance().unwrap() < -0.05)
+        .expect("a random configuration reaches under the floor");
+    let report = floor_only.check(&q_down);
+    let lowest = report.floor_lowest.unwrap();
+    let theirs = rim_floor_height(&solids(&robot, &q_down)[lowest.cylinder], 0.0);
+    assert!((lowest.height - theirs).abs() < 1e-12);
+    assert_eq!(report.self_distance(), None);
+    let raised = CollisionWorld::new(robot, Vec::new(), &[], CLEARANCE).with_world(WorldOptions {
+        floor: Some(-2.0),
+        self_collision: false,
+    });
+    assert!(!raised.check(&q_down).collides());
+}
+
+#[test]
+fn the_column_stands_on_the_floor_but_balls_still_hit_it() {
+    let robot = puma();
+    let ball = Ball {
+        center: [0.15, 0.0, 0.2],
+        radius: 0.06,
+    };
+    let world = physical(robot, &[ball]);
+    let report = world.check(&[0.0; 6]);
+    // The column's bottom is at the floor exactly, and it is not reported.
+    assert!(
+        report
+            .floor_lowest
+            .is_some_and(|f| f.cylinder != COLUMN_INDEX)
+    );
+    assert_eq!(
+        report.violations,
+        vec![Contact::Obstacle(PairDistance {
+            cylinder: COLUMN_INDEX,
+            obstacle: 0,
+            distance: 0.0,
+        })]
+    );
+    assert_eq!(world.motion_radius(COLUMN_INDEX, 0), 0.0);
+}
+
+#[test]
+fn messages_name_the_contact_in_one_line() {
+    let robot = puma();
+    let self_pair = Contact::SelfPair(SelfDistance {
+        cylinders: [1, 4],
+        distance: 0.0,
+    });
+    assert_eq!(
+        self_pair.refusal("start", &robot, CLEARANCE),
+        "start collides with itself: cylinder 1 (link 2) and cylinder 4 (link 3): 0.000 m < \
+         clearance 0.010 m"
+    );
+    let below = Contact::Floor(FloorDistance {
+        cylinder: 7,
+        height: -0.052,
+    });
+    assert_eq!(
+        below.refusal("goal", &robot, CLEARANCE),
+        "goal: cylinder 7 (link 6) is 0.052 m below the floor"
+    );
+    let near = Contact::Floor(FloorDistance {
+        cylinder: 7,
+        height: 0.004,
+    });
+    assert_eq!(
+        near.describe(&robot, CLEARANCE),
+        "cylinder 7 (link 6) is 0.004 m above the floor, < clearance 0.010 m"
+    );
+    let column = Contact::SelfPair(SelfDistance {
+        cylinders: [6, 8],
+        distance: 0.003,
+    });
+    assert_eq!(
+        column.describe(&robot, CLEARANCE),
+        "cylinder 6 (link 5) and cylinder 8 (base): 0.003 m < clearance 0.010 m"
+    );
+    let ball = Contact::Obstacle(PairDistance {
+        cylinder: 2,
+        obstacle: 0,
+        distance: 0.004,
+    });
+    assert_eq!(
+        ball.refusal("start", &robot, CLEARANCE),
+        "start collides: cylinder 2 (link 2) with obstacle 0: 0.004 m < clearance 0.010 m"
+    );
+}
+
+#[test]
+fn cylinder_margins_report_the_worst_contact_of_every_kind() {
+    let robot = puma();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut scratch = Scratch::default();
+    let mut margins = vec![0.0; 9];
+    let mut kinds = [0; 3];
+    for _ in 0..200 {
+        let world = physical(robot.clone(), &random_balls(6, &mut rng));
+        let q = random_q(&mut rng);
+        let report = world.check(&q);
+        let worst = world
+            .cylinder_margins(&q, &mut scratch, &mut margins)
+            .expect("contacts");
+        let expected = [
+            report.min_distance().unwrap(),
+            report.floor_distance().unwrap(),
+            report.self_distance().unwrap(),
+        ]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+        assert!(
+            (worst.distance() - expected).abs() < 1e-12,
+            "{worst:?} vs {expected}"
+        );
+        kinds[match worst {
+            Contact::Obstacle(_) => 0,
+            Contact::Floor(_) => 1,
+            Contact::SelfPair(_) => 2,
+        }] += 1;
+        // Per-cylinder margins are the obstacle and floor distances less the clearance.
+        let solids = solids(&robot, &q);
+        for (k, m) in margins.iter().enumerate() {
+            let mut least = f64::INFINITY;
+            for ball in world.obstacles() {
+                let armviz::collision::Obstacle::Ball(ball) = ball;
+                least = least.min(common::solid_ball_distance(&solids[k], ball));
+            }
+            if k != COLUMN_INDEX {
+                least = least.min(rim_floor_height(&solids[k], 0.0));
+            }
+            assert!(
+                (m - (least - CLEARANCE)).abs() < 1e-9,
+                "cylinder {k}: {m} vs {least}"
+            );
+        }
+    }
+    assert!(kinds.iter().all(|&n| n > 10), "{kinds:?}");
+}
+
+fn lerp(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect()
+}
+
+fn random_edge(rng: &mut ChaCha8Rng, span: f64) -> (Vec<f64>, Vec<f64>) {
+    let a = random_q(rng);
+    let b = a
+        .iter()
+        .map(|x| x + rng.random_range(-span..span))
+        .collect();
+    (a, b)
+}
+
+#[test]
+fn pair_distances_and_floor_heights_change_no_faster_than_their_bounds() {
+    let robot = puma();
+    let world = physical(robot.clone(), &[]);
+    let pairs: Vec<[usize; 2]> = world.checked_pairs().collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let steps = 400;
+    let mut tightest = 0.0f64;
+    for _ in 0..30 {
+        let (a, b) = random_edge(&mut rng, 1.0);
+        let rates: Vec<f64> = a.iter().zip(&b).map(|(x, y)| (y - x).abs()).collect();
+        let cylinder_rate = |k: usize| -> f64 {
+            rates
+                .iter()
+                .enumerate()
+                .map(|(j, r)| r * world.motion_radius(k, j))
+                .sum()
+        };
+        let samples: Vec<Vec<Solid>> = (0..=steps)
+            .map(|i| solids(&robot, &lerp(&a, &b, i as f64 / steps as f64)))
+            .collect();
+        let ds = 1.0 / steps as f64;
+        for (index, &[p, r]) in pairs.iter().enumerate() {
+            let bound = world.self_pair_rate(index, &rates);
+            assert!(bound <= cylinder_rate(p) + cylinder_rate(r) + 1e-12);
+            // Each distance is within 5e-8 m (the bracket's half width).
+            let d: Vec<f64> = samples
+                .iter()
+                .map(|s| solid_distance(&s[p], &s[r], 1e-7))
+                .collect();
+            for w in d.windows(2) {
+                let change = (w[1] - w[0]).abs();
+                assert!(
+                    change <= bound * ds + 1e-7,
+                    "pair {p},{r}: {change} > {}",
+                    bound * ds
+                );
+                if bound > 0.0 {
+                    tightest = tightest.max(change / (bound * ds));
+                }
+            }
+        }
+        for k in 0..COLUMN_INDEX {
+            let bound = cylinder_rate(k);
+            for w in samples.windows(2) {
+                let change =
+                    (rim_floor_height(&w[1][k], 0.0) - rim_floor_height(&w[0][k], 0.0)).abs();
+                assert!(
+                    change <= bound * ds + 1e-12,
+                    "cylinder {k}: {change} > {}",
+                    bound * ds
+                );
+            }
+        }
+    }
+    // The bound is not vacuous: some step uses a good part of it.
+    assert!(tightest > 0.5, "largest change / bound {tightest}");
+}
+
+/// Whether `q` keeps the clearance from balls, floor and the checked pairs, by the
+/// independent models.
+fn independently_free(robot: &Robot, obstacles: &[Ball], pairs: &[[usize; 2]], q: &[f64]) -> bool {
+    let solids = solids(robot, q);
+    min_distance(robot, obstacles, &[], q) >= CLEARANCE
+        && solids
+            .iter()
+            .zip(&robot.cylinders)
+            .all(|(s, c)| c.frame == 0 || rim_floor_height(s, 0.0) >= CLEARANCE)
+        && pairs
+            .iter()
+            .all(|&[a, b]| solids_at_least(&solids[a], &solids[b], CLEARANCE))
+}
+
+#[test]
+fn proven_edges_hold_under_a_dense_check_of_floor_column_and_arm() {
+    let robot = puma();
+    let pairs = independently_checked_pairs(&robot);
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut scratch = EdgeScratch::default();
+    let (mut proven, mut found) = (0, 0);
+    for round in 0..400 {
+        let obstacles = random_balls(round % 3, &mut rng);
+        let world = physical(robot.clone(), &obstacles);
+        let (a, b) = random_edge(&mut rng, 0.5);
+        let report = world.prove_edge(&a, &b, &mut scratch);
+        match report.verdict {
+            EdgeVerdict::Free => {
+                proven += 1;
+                let n = a
+                    .iter()
+                    .zip(&b)
+                    .map(|(x, y)| ((y - x).abs() / DENSE_STEP).ceil())
+                    .fold(1.0, f64::max) as usize;
+                for i in 0..=n {
+                    let q = lerp(&a, &b, i as f64 / n as f64);
+                    assert!(
+                        independently_free(&robot, &obstacles, &pairs, &q),
+                        "edge {a:?} -> {b:?} at {q:?}"
+                    );
+                }
+            }
+            EdgeVerdict::Collides { s, contact } => {
+                found += 1;
+                let at = world.check(&lerp(&a, &b, s));
+                assert!(
+                    at.violations.contains(&contact),
+                    "{contact:?} not in {at:?}"
+                );
+            }
+            EdgeVerdict::Unproven { .. } => {}
+        }
+    }
+    assert!(
+        proven > 40 && found > 40,
+        "proven {proven}, collisions {found}"
+    );
+}
+
+#[test]
+fn curve_proofs_by_joint_rates_match_edge_proofs_and_per_cylinder_weights_are_looser() {
+    let robot = puma();
+    let world = physical(robot, &[]);
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let mut scratch = EdgeScratch::default();
+    let mut looser = 0;
+    let mut compared = 0;
+    while compared < 20 {
+        let (a, b) = random_edge(&mut rng, 0.3);
+        let edge = world.prove_edge(&a, &b, &mut scratch);
+        if !edge.is_free() {
+            continue;
+        }
+        compared += 1;
+        let rates: Vec<f64> = a.iter().zip(&b).map(|(x, y)| (y - x).abs()).collect();
+        let at = |s: f64, q: &mut Vec<f64>| q.extend(lerp(&a, &b, s));
+        let by_rates = world.prove_curve_by_joint_rates([0.0, 1.0], at, &rates, &mut scratch);
+        assert_eq!(by_rates, edge);
+        let weights: Vec<f64> = (0..world.cylinder_count())
+            .map(|k| {
+                rates
+                    .iter()
+                    .enumerate()
+                    .map(|(j, r)| r * world.motion_radius(k, j))
+                    .sum()
+            })
+            .collect();
+        let by_cylinders = world.prove_curve([0.0, 1.0], at, &weights, &mut scratch);
+        assert!(by_cylinders.checks >= edge.checks);
+        looser += usize::from(by_cylinders.checks > edge.checks);
+    }
+    assert!(
+        looser > 5,
+        "the pair bound saved checks on {looser} of 20 edges"
+    );
+}
