@@ -284,7 +284,7 @@ fn every_kind_of_bad_scene_input_is_one_line_naming_file_line_and_key() {
         &robot_scene,
         Some(&ROBOT.replace("frame = 2", "frame = 3")),
         17,
-        "robot.toml cylinders[0].frame (cylinder 0): frame 3 is outside 1..2",
+        "robot.toml cylinders[0].frame (cylinder 0): frame 3 is outside 0..2 (0 is the base)",
     );
     expect_scene_error(
         "axis",

@@ -52,6 +52,11 @@ struct CheckAnswer {
     closest: Option<Pair>,
     /// Every pair under the clearance (an addition to the contract's keys).
     colliding: Vec<PairWithDistance>,
+    /// The closest checked pair of the robot's own cylinders; null with self-collision off.
+    self_distance: Option<f64>,
+    self_closest: Option<[usize; 2]>,
+    /// The lowest point of the moving cylinders above the floor; null with the floor off.
+    floor_distance: Option<f64>,
 }
 
 /// `scene_world` is the scene's own world, used when the request keeps its obstacles and
@@ -71,12 +76,15 @@ pub(super) fn check(
     };
     let world = match &req.obstacles {
         None if clearance == scene.clearance => None,
-        None => Some(CollisionWorld::new(
-            scene.robot.clone(),
-            scene_world.obstacles().to_vec(),
-            &scene.ignored_obstacles(),
-            clearance,
-        )),
+        None => Some(
+            CollisionWorld::new(
+                scene.robot.clone(),
+                scene_world.obstacles().to_vec(),
+                &scene.ignored_obstacles(),
+                clearance,
+            )
+            .with_world(scene.world),
+        ),
         Some(balls) => {
             let mut list = Vec::with_capacity(balls.len());
             for (i, b) in balls.iter().enumerate() {
@@ -91,12 +99,15 @@ pub(super) fn check(
                     radius: b.radius,
                 });
             }
-            Some(CollisionWorld::new(
-                scene.robot.clone(),
-                crate::collision::balls(&list),
-                &[],
-                clearance,
-            ))
+            Some(
+                CollisionWorld::new(
+                    scene.robot.clone(),
+                    crate::collision::balls(&list),
+                    &[],
+                    clearance,
+                )
+                .with_world(scene.world),
+            )
         }
     };
     let report = world.as_ref().unwrap_or(scene_world).check(&req.q);
@@ -108,6 +119,9 @@ pub(super) fn check(
             obstacle: p.obstacle,
         }),
         colliding: report.colliding.iter().copied().map(Into::into).collect(),
+        self_distance: report.self_distance(),
+        self_closest: report.self_closest.map(|s| s.cylinders),
+        floor_distance: report.floor_distance(),
         q: req.q,
     }))
 }

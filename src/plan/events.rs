@@ -4,7 +4,7 @@
 //! Nodes are only ever appended, so the tree after iteration k is a prefix of the node array
 //! (`nodes_after`); RRT* rewirings are kept in order and undone or redone to reach any k.
 
-use crate::collision::{EdgeVerdict, PairDistance};
+use crate::collision::{Contact, EdgeVerdict};
 
 /// Marks "no node" in `u32` node fields.
 pub const NO_NODE: u32 = u32::MAX;
@@ -52,8 +52,8 @@ pub(super) enum Refusal {
     Degenerate,
     /// The edge could be neither proven free nor shown to collide.
     Unproven,
-    /// The edge hits an obstacle: this cylinder–ball pair.
-    Blocked(PairDistance),
+    /// The edge hits something: a ball, the floor or the arm itself.
+    Blocked(Contact),
 }
 
 impl Refusal {
@@ -61,7 +61,7 @@ impl Refusal {
     pub(super) fn of(verdict: &EdgeVerdict) -> Option<Refusal> {
         match verdict {
             EdgeVerdict::Free => None,
-            EdgeVerdict::Collides { pair, .. } => Some(Refusal::Blocked(*pair)),
+            EdgeVerdict::Collides { contact, .. } => Some(Refusal::Blocked(*contact)),
             EdgeVerdict::Unproven { .. } => Some(Refusal::Unproven),
         }
     }
@@ -175,11 +175,11 @@ impl EventLog {
             Refusal::OutOfLimits => (Outcome::OutOfLimits, None),
             Refusal::Degenerate => (Outcome::Degenerate, None),
             Refusal::Unproven => (Outcome::Unproven, None),
-            Refusal::Blocked(pair) => {
+            Refusal::Blocked(contact) => {
                 let iteration = self.events.len() as u32;
                 self.blocked_targets
                     .push((iteration, target.iter().map(|&v| v as f32).collect()));
-                (Outcome::Blocked, Some(pair))
+                (Outcome::Blocked, Some(contact))
             }
         };
         self.record(sample, tree, near, outcome, blocker);
@@ -192,15 +192,19 @@ impl EventLog {
         tree: u8,
         near: u32,
         outcome: Outcome,
-        blocker: Option<PairDistance>,
+        blocker: Option<Contact>,
     ) {
         self.samples.extend(sample.iter().map(|&v| v as f32));
         self.events.push(Event {
             nodes_after: self.node_count() as u32,
             rewires_after: self.rewires.len() as u32,
             near,
-            obstacle: blocker.map_or(u32::MAX, |p| p.obstacle as u32),
-            cylinder: blocker.map_or(u16::MAX, |p| p.cylinder as u16),
+            // The floor and the arm's own cylinders are no obstacle: `NO_NODE` marks them.
+            obstacle: match blocker {
+                Some(Contact::Obstacle(pair)) => pair.obstacle as u32,
+                _ => u32::MAX,
+            },
+            cylinder: blocker.map_or(u16::MAX, |c| c.cylinder() as u16),
             outcome,
             tree,
         });
@@ -256,6 +260,7 @@ impl EventLog {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::collision::PairDistance;
 
     #[test]
     fn the_log_counts_nodes_and_rewirings_and_keeps_blocked_targets() {
@@ -266,7 +271,13 @@ mod tests {
             obstacle: 5,
             distance: 0.001,
         };
-        log.record_refused(&[1.0, 1.0], 1, root, &[0.5, 0.25], Refusal::Blocked(pair));
+        log.record_refused(
+            &[1.0, 1.0],
+            1,
+            root,
+            &[0.5, 0.25],
+            Refusal::Blocked(Contact::Obstacle(pair)),
+        );
         let a = log.add_node(&[0.1, 0.0], root, 0);
         log.record_added(&[0.2, 0.0], 0, root, false);
         let b = log.add_node(&[0.1, 0.1], root, 0);
@@ -308,8 +319,9 @@ mod tests {
             obstacle: 2,
             distance: 0.0,
         };
-        let collides = EdgeVerdict::Collides { s: 0.5, pair };
-        assert_eq!(Refusal::of(&collides), Some(Refusal::Blocked(pair)));
+        let contact = Contact::Obstacle(pair);
+        let collides = EdgeVerdict::Collides { s: 0.5, contact };
+        assert_eq!(Refusal::of(&collides), Some(Refusal::Blocked(contact)));
         let unproven = EdgeVerdict::Unproven { s: 0.5 };
         assert_eq!(Refusal::of(&unproven), Some(Refusal::Unproven));
         assert_eq!(Refusal::of(&EdgeVerdict::Free), None);

@@ -39,11 +39,11 @@ pub fn resolve_goal(
             let mut first_failure = None;
             for q in &solutions {
                 let report = world.check(q);
-                match report.colliding.first() {
+                match report.violations.first() {
                     None => return Ok(q.clone()),
-                    Some(pair) => {
+                    Some(contact) => {
                         first_failure
-                            .get_or_insert(Failure::GoalCollides(*pair, world.clearance()));
+                            .get_or_insert(Failure::GoalCollides(*contact, world.clearance()));
                     }
                 }
             }

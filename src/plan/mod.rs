@@ -36,11 +36,11 @@ fn check_endpoints(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Resul
     if let Some(j) = outside(goal) {
         return Err(Failure::GoalOutsideLimits(j));
     }
-    if let Some(pair) = world.check(start).colliding.first() {
-        return Err(Failure::StartCollides(*pair, world.clearance()));
+    if let Some(contact) = world.check(start).violations.first() {
+        return Err(Failure::StartCollides(*contact, world.clearance()));
     }
-    if let Some(pair) = world.check(goal).colliding.first() {
-        return Err(Failure::GoalCollides(*pair, world.clearance()));
+    if let Some(contact) = world.check(goal).violations.first() {
+        return Err(Failure::GoalCollides(*contact, world.clearance()));
     }
     Ok(())
 }

@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use super::config::PlannerConfig;
 use super::events::EventLog;
 use super::nearest::NearestIndex;
-use crate::collision::{CollisionWorld, EdgeReport, EdgeScratch, PairDistance};
+use crate::collision::{CollisionWorld, Contact, EdgeReport, EdgeScratch};
 
 /// Counts every configuration check and proven edge of one query.
 pub struct Prover<'w> {
@@ -142,8 +142,9 @@ pub struct SearchStats {
 /// Why a search returned no path.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Failure {
-    StartCollides(PairDistance, f64),
-    GoalCollides(PairDistance, f64),
+    /// The start violates the world: a ball, the floor or the arm itself; the clearance.
+    StartCollides(Contact, f64),
+    GoalCollides(Contact, f64),
     StartOutsideLimits(usize),
     GoalOutsideLimits(usize),
     /// The budget ran out; the node nearest the goal (by the planner's own measure) and its
@@ -156,26 +157,15 @@ pub enum Failure {
     },
 }
 
-fn pair_text(pair: &PairDistance, world: Option<&CollisionWorld>, clearance: f64) -> String {
-    let link = world
-        .and_then(|w| w.robot().cylinders.get(pair.cylinder))
-        .map(|c| format!(" (link {})", c.frame))
-        .unwrap_or_default();
-    format!(
-        "cylinder {}{link} with obstacle {}: {:.3} m < clearance {:.3} m",
-        pair.cylinder, pair.obstacle, pair.distance, clearance
-    )
-}
-
 impl Failure {
     /// One line for the user; `world` names the link of a cylinder.
     pub fn describe(&self, world: Option<&CollisionWorld>) -> String {
         match self {
-            Failure::StartCollides(pair, c) => {
-                format!("start collides: {}", pair_text(pair, world, *c))
+            Failure::StartCollides(contact, c) => {
+                contact.refusal("start", world.map(CollisionWorld::robot), *c)
             }
-            Failure::GoalCollides(pair, c) => {
-                format!("goal collides: {}", pair_text(pair, world, *c))
+            Failure::GoalCollides(contact, c) => {
+                contact.refusal("goal", world.map(CollisionWorld::robot), *c)
             }
             Failure::StartOutsideLimits(j) => {
                 format!("start: joint {} is outside its limits", j + 1)

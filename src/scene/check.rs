@@ -77,8 +77,8 @@ where
     frame
         .try_into()
         .ok()
-        .filter(|f| (1..=dof).contains(f))
-        .ok_or_else(|| format!("frame {frame} is outside 1..{dof}"))
+        .filter(|f| (0..=dof).contains(f))
+        .ok_or_else(|| format!("frame {frame} is outside 0..{dof} (0 is the base)"))
 }
 
 const BASE_NOT_FINITE: &str = "translation and rpy must be finite numbers";
@@ -173,6 +173,15 @@ pub fn check_robot(robot: &Robot) -> Result<(), FieldError<RobotField>> {
         check_cylinder(cylinder, robot.dof())
             .map_err(|e| e.within(|f| RobotField::Cylinder(i, f)))?;
     }
+    let count = robot.cylinders.len();
+    for (i, [a, b]) in robot.allowed_pairs.iter().flatten().enumerate() {
+        if a == b || *a >= count || *b >= count {
+            return Err(FieldError::new(
+                RobotField::AllowedPair(i),
+                format!("[{a}, {b}] must name two different cylinders of 0..{count}"),
+            ));
+        }
+    }
     Ok(())
 }
 
@@ -265,8 +274,12 @@ mod tests {
             Some("cylinders[0].radius (cylinder 0): -1e300 is out of range (|x| <= 10000)")
         );
         assert_eq!(
-            message(|r| r.cylinders[1].frame = 0).as_deref(),
-            Some("cylinders[1].frame (cylinder 1): frame 0 is outside 1..6")
+            message(|r| r.cylinders[1].frame = 7).as_deref(),
+            Some("cylinders[1].frame (cylinder 1): frame 7 is outside 0..6 (0 is the base)")
+        );
+        assert_eq!(
+            message(|r| r.allowed_pairs = Some(vec![[0, 1], [2, 2]])).as_deref(),
+            Some("allowed_pairs[1]: [2, 2] must name two different cylinders of 0..9")
         );
     }
 
@@ -292,8 +305,9 @@ mod tests {
         );
         assert_eq!(
             frame_index(-1_i64, 6),
-            Err("frame -1 is outside 1..6".to_string())
+            Err("frame -1 is outside 0..6 (0 is the base)".to_string())
         );
         assert_eq!(frame_index(6_i64, 6), Ok(6));
+        assert_eq!(frame_index(0_i64, 6), Ok(0));
     }
 }

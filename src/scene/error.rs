@@ -12,6 +12,8 @@ pub enum RobotField {
     Links,
     Link(usize, LinkField),
     Cylinder(usize, CylinderField),
+    /// `allowed_pairs[i]`.
+    AllowedPair(usize),
 }
 
 /// A part of the base transform.
@@ -97,6 +99,8 @@ pub enum Field {
     GoalRotation,
     Planner(PlannerField),
     Trajectory(TrajectoryField),
+    /// `[world] floor_z`.
+    FloorZ,
 }
 
 impl fmt::Display for LinkField {
@@ -130,6 +134,7 @@ impl fmt::Display for RobotField {
             RobotField::Links => f.write_str("links"),
             RobotField::Link(i, field) => write!(f, "links[{i}].{field} (joint {})", i + 1),
             RobotField::Cylinder(i, field) => write!(f, "cylinders[{i}].{field} (cylinder {i})"),
+            RobotField::AllowedPair(i) => write!(f, "allowed_pairs[{i}]"),
         }
     }
 }
@@ -186,6 +191,7 @@ impl fmt::Display for Field {
             Field::GoalRotation => f.write_str("goal.pose.rotation"),
             Field::Planner(field) => write!(f, "planner.{field}"),
             Field::Trajectory(field) => write!(f, "trajectory.{field}"),
+            Field::FloorZ => f.write_str("world.floor_z"),
         }
     }
 }

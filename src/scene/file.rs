@@ -29,6 +29,16 @@ pub struct SceneFile {
     pub goal: Option<Spanned<GoalFile>>,
     pub planner: Option<PlannerFile>,
     pub trajectory: Option<TrajectoryFile>,
+    pub world: Option<WorldFile>,
+}
+
+/// `[world]`: what besides the balls the arm must avoid.
+#[derive(Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldFile {
+    pub floor: Option<bool>,
+    pub floor_z: Option<Spanned<f64>>,
+    pub self_collision: Option<bool>,
 }
 
 /// `[robot]`: a file reference or the robot's keys inline, plus an optional limits override.
@@ -40,6 +50,7 @@ pub struct RobotSection {
     pub name: Option<String>,
     pub convention: Option<Convention>,
     pub base: Option<Spanned<BaseFile>>,
+    pub allowed_pairs: Option<Spanned<Vec<[i64; 2]>>>,
     pub links: Option<Vec<Spanned<LinkFile>>>,
     pub cylinders: Option<Vec<Spanned<CylinderFile>>>,
 }
@@ -50,6 +61,7 @@ impl RobotSection {
         self.name.is_some()
             || self.convention.is_some()
             || self.base.is_some()
+            || self.allowed_pairs.is_some()
             || self.links.is_some()
             || self.cylinders.is_some()
     }
@@ -60,6 +72,7 @@ impl RobotSection {
             name: self.name.as_deref(),
             convention: self.convention,
             base: self.base.as_ref(),
+            allowed_pairs: self.allowed_pairs.as_ref(),
             links: self.links.as_deref().unwrap_or_default(),
             cylinders: self.cylinders.as_deref().unwrap_or_default(),
             section: Some(section),
@@ -74,6 +87,7 @@ pub struct RobotFile {
     pub name: Option<String>,
     pub convention: Option<Convention>,
     pub base: Option<Spanned<BaseFile>>,
+    pub allowed_pairs: Option<Spanned<Vec<[i64; 2]>>>,
     pub links: Vec<Spanned<LinkFile>>,
     #[serde(default)]
     pub cylinders: Vec<Spanned<CylinderFile>>,
@@ -85,6 +99,7 @@ impl RobotFile {
             name: self.name.as_deref(),
             convention: self.convention,
             base: self.base.as_ref(),
+            allowed_pairs: self.allowed_pairs.as_ref(),
             links: &self.links,
             cylinders: &self.cylinders,
             section: None,
@@ -97,6 +112,7 @@ pub struct RobotKeys<'a> {
     pub name: Option<&'a str>,
     pub convention: Option<Convention>,
     pub base: Option<&'a Spanned<BaseFile>>,
+    pub allowed_pairs: Option<&'a Spanned<Vec<[i64; 2]>>>,
     pub links: &'a [Spanned<LinkFile>],
     pub cylinders: &'a [Spanned<CylinderFile>],
     /// Where the keys start: the `[robot]` section (a robot file is placed by its name).

@@ -24,7 +24,7 @@ pub use plan_json::plan_json;
 pub use query::{PlanError, PlanFailure, Planned, SMOOTHING_ROUNDS, Searched};
 pub use write::scene_toml;
 
-use crate::collision::{Ball, CollisionWorld, balls};
+use crate::collision::{Ball, CollisionWorld, WorldOptions, balls};
 use crate::plan::PlannerConfig;
 use crate::robot::{Pose, Robot};
 use crate::traj::Method;
@@ -75,6 +75,8 @@ pub struct Scene {
     pub goal: Option<Goal>,
     pub planner: PlannerConfig,
     pub trajectory: TrajectorySettings,
+    /// The floor and self-collision (`[world]`); balls-only is the seed's model.
+    pub world: WorldOptions,
 }
 
 impl Scene {
@@ -115,6 +117,7 @@ impl Scene {
             &self.ignored_obstacles(),
             self.clearance,
         )
+        .with_world(self.world)
     }
 
     /// Obstacles left out of collision checks: the touched target.

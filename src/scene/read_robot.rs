@@ -46,6 +46,7 @@ impl RobotKeys<'_> {
                     CylinderField::Radius => cylinder.radius.span(),
                 })
             }
+            RobotField::AllowedPair(_) => self.allowed_pairs.map(Spanned::span),
         }
     }
 
@@ -96,13 +97,36 @@ impl RobotKeys<'_> {
                     radius: *c.radius.get_ref(),
                 })
             })
-            .collect::<Result<_, _>>()?;
+            .collect::<Result<Vec<_>, _>>()?;
+        let allowed_pairs = self
+            .allowed_pairs
+            .map(|pairs| {
+                let count = cylinders.len();
+                pairs
+                    .get_ref()
+                    .iter()
+                    .enumerate()
+                    .map(
+                        |(i, &[a, b])| match (usize::try_from(a), usize::try_from(b)) {
+                            (Ok(a), Ok(b)) => Ok([a, b]),
+                            _ => Err(FieldError::new(
+                                RobotField::AllowedPair(i),
+                                format!(
+                                    "[{a}, {b}] must name two different cylinders of 0..{count}"
+                                ),
+                            )),
+                        },
+                    )
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .transpose()?;
         Ok(Robot {
             name: self.name.unwrap_or("robot").to_string(),
             convention: self.convention.unwrap_or_default(),
             base,
             links,
             cylinders,
+            allowed_pairs,
         })
     }
 }

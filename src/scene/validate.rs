@@ -8,13 +8,13 @@ use toml::Spanned;
 
 use super::check::{
     MAX_ANGLE, MAX_DURATION, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, check_obstacle, finite,
-    not_negative, positive, shown,
+    not_negative, positive, shown, within,
 };
 use super::error::{Field, FieldError, ObstacleField, PlannerField, SceneError, TrajectoryField};
-use super::file::{GoalFile, ObstacleFile, PlannerFile, SceneFile, TrajectoryFile};
+use super::file::{GoalFile, ObstacleFile, PlannerFile, SceneFile, TrajectoryFile, WorldFile};
 use super::read_robot::{RobotResolver, robot_from_section};
 use super::{Goal, Scene, TrajectorySettings};
-use crate::collision::Ball;
+use crate::collision::{Ball, WorldOptions};
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig};
 use crate::robot::{Pose, Robot};
 
@@ -292,6 +292,22 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
     Ok(settings)
 }
 
+/// `[world]`: without the section, or a key of it, the physical world (floor at z = 0,
+/// self-collision on).
+fn world(src: &Source, w: Option<&WorldFile>) -> Result<WorldOptions, SceneError> {
+    let Some(w) = w else {
+        return Ok(WorldOptions::PHYSICAL);
+    };
+    let floor_z = match &w.floor_z {
+        Some(z) => src.number(z, Field::FloorZ, |v| within(v, MAX_LENGTH))?,
+        None => 0.0,
+    };
+    Ok(WorldOptions {
+        floor: w.floor.unwrap_or(true).then_some(floor_z),
+        self_collision: w.self_collision.unwrap_or(true),
+    })
+}
+
 /// Validates a whole scene file.
 pub fn scene_from_file(
     src: &Source,
@@ -352,5 +368,6 @@ pub fn scene_from_file(
         goal,
         planner: planner(src, file.planner.as_ref())?,
         trajectory: trajectory(src, file.trajectory.as_ref())?,
+        world: world(src, file.world.as_ref())?,
     })
 }

@@ -4,7 +4,7 @@
 
 use super::file::{
     BaseFile, CylinderFile, GoalFile, LinkFile, ObstacleFile, PlannerFile, PoseFile, RobotSection,
-    SceneFile, StartFile, TrajectoryFile, unspanned,
+    SceneFile, StartFile, TrajectoryFile, WorldFile, unspanned,
 };
 use super::{Goal, Scene, TrajectorySettings};
 use crate::plan::PlannerConfig;
@@ -57,6 +57,10 @@ fn robot_section(robot: &Robot) -> RobotSection {
             translation: [t.x, t.y, t.z],
             rpy: [roll, pitch, yaw],
         })),
+        allowed_pairs: robot
+            .allowed_pairs
+            .as_ref()
+            .map(|pairs| unspanned(pairs.iter().map(|&[a, b]| [a as i64, b as i64]).collect())),
         links: Some(links),
         cylinders: Some(cylinders),
     }
@@ -131,6 +135,11 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
         goal: scene.goal.as_ref().map(|g| unspanned(goal_file(g))),
         planner: Some(planner_file(&scene.planner)),
         trajectory: Some(trajectory_file(&scene.trajectory)),
+        world: Some(WorldFile {
+            floor: Some(scene.world.floor.is_some()),
+            floor_z: scene.world.floor.map(unspanned),
+            self_collision: Some(scene.world.self_collision),
+        }),
     };
     let text = toml::to_string(&file).map_err(|e| format!("cannot encode the scene: {e}"))?;
     Ok(format!("# Written by armviz.\n{text}"))

@@ -234,7 +234,7 @@ impl RobotEditor {
                 for (i, row) in self.cylinders.iter_mut().enumerate() {
                     ui.label(format!("{i}"));
                     let before = (row.frame, row.axis);
-                    ui.add(DragValue::new(&mut row.frame).range(1..=dof.max(1)))
+                    ui.add(DragValue::new(&mut row.frame).range(0..=dof.max(1)))
                         .accessible_name(format!("cylinder {i} frame"));
                     ComboBox::from_id_salt(("cylinder axis", i))
                         .width(34.0)
@@ -330,6 +330,8 @@ impl RobotEditor {
             base: pose_from_rpy([base[0], base[1], base[2]], [base[3], base[4], base[5]]),
             links,
             cylinders,
+            // The pairs are edited as a list of their own; cell edits keep them.
+            allowed_pairs: model.scene.robot.allowed_pairs.clone(),
         };
         check_robot(&robot).map_err(|e| Problem {
             spot: self.spot_of(e.field, edited),
@@ -351,7 +353,9 @@ impl RobotEditor {
                 .find(|&k| !self.base[k].value.is_some_and(f64::is_finite))
                 .map(Spot::Base),
             // Neither is typed: the table keeps its rows and frames are picked within the chain.
-            RobotField::Links | RobotField::Cylinder(_, CylinderField::Frame) => None,
+            RobotField::Links
+            | RobotField::Cylinder(_, CylinderField::Frame)
+            | RobotField::AllowedPair(_) => None,
             RobotField::Link(i, LinkField::Limits) => Some(either([
                 Spot::Link(i, LinkField::LimitLo),
                 Spot::Link(i, LinkField::LimitHi),
