@@ -218,7 +218,8 @@ mod tests {
                 "[start]",
                 "[goal]",
                 "[planner]",
-                "[trajectory]"
+                "[trajectory]",
+                "[world]"
             ],
             "{text}"
         );

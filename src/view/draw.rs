@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3};
 
 use super::tool_point;
 use super::tree::{Extension, Marks, TreeStep};
-use crate::collision::{CheckReport, CollisionWorld, Scratch};
+use crate::collision::{CheckReport, CollisionWorld, Contact, Scratch};
 use crate::plan::NO_NODE;
 use crate::render::{
     AxesInstance, CylinderInstance, Frame, LineSegment, Marker, OrbitCamera, SphereInstance,
@@ -58,7 +58,6 @@ pub fn build_frame(view: &SceneView) -> Frame {
             }
         }
     }
-    draw_pedestal(&mut frame, robot);
     let report = view.world.check(arm_q);
     draw_arm(&mut frame, view.world, arm_q, &report, blocked_cylinder);
     draw_obstacles(&mut frame, view.scene, &report, view.selected_obstacle);
@@ -115,20 +114,9 @@ fn draw_marks(frame: &mut Frame, robot: &Robot, step: TreeStep, marks: &Marks) {
     }
 }
 
-/// The pedestal under a raised base: drawn for orientation, not part of the collision model.
-fn draw_pedestal(frame: &mut Frame, robot: &Robot) {
-    let base = robot.base.translation.vector;
-    if base.z > 0.12 {
-        let top = Vec3::new(base.x as f32, base.y as f32, base.z as f32 - 0.1);
-        let foot = Vec3::new(top.x, top.y, 0.0);
-        frame
-            .cylinders
-            .push(CylinderInstance::new(foot, top, 0.1, palette::JOINT));
-    }
-}
-
-/// The arm's cylinders at `q`, those in collision (or `blocked`) red, and the closest pair
-/// between arm and obstacles as a line.
+/// The robot's cylinders at `q` (the base column among them: the model is what is drawn),
+/// those in contact with a ball, the floor or each other (or `blocked`) red, and the closest
+/// pair between arm and obstacles as a line.
 fn draw_arm(
     frame: &mut Frame,
     world: &CollisionWorld,
@@ -138,7 +126,11 @@ fn draw_arm(
 ) {
     let mut scratch = Scratch::default();
     for (k, c) in world.pose_cylinders(q, &mut scratch).iter().enumerate() {
-        let colliding = blocked == Some(k) || report.colliding.iter().any(|p| p.cylinder == k);
+        let colliding = blocked == Some(k)
+            || report.violations.iter().any(|contact| match contact {
+                Contact::SelfPair(pair) => pair.cylinders.contains(&k),
+                other => other.cylinder() == k,
+            });
         let color = if colliding {
             palette::COLLISION
         } else {
