@@ -11,9 +11,9 @@ use super::scene_or_seed;
 use crate::robot::solve_ik;
 use crate::scene::{Scene, one_line};
 use crate::traj::{
-    CartesianPath, EndConditions, JointLimits, MAX_SAMPLES, Method, MinSnapOptions, MoveLOptions,
-    Sample, TimeLaw, TrajError, allocate_durations, check_sample_count, min_snap, move_l,
-    move_l_duration, time_scale,
+    CartesianPath, EndConditions, IkClosures, JointLimits, MAX_SAMPLES, Method, MinSnapOptions,
+    MoveLOptions, Sample, TimeLaw, TrajError, allocate_durations, check_sample_count, min_snap,
+    move_l, move_l_duration, time_scale,
 };
 
 /// The request of CONTRACT.md, plus limit and pose keys (README documents them).
@@ -268,6 +268,10 @@ fn cartesian(
     let first = ik(&isometries[0], &scene.start).ok_or_else(|| {
         CliError::job("poses[0] is unreachable: no IK solution within the joint limits")
     })?;
+    let tracker = IkClosures {
+        solve_near: ik,
+        accept_step: accept,
+    };
     let samples = if isometries.len() == 2 && request.durations.is_none() {
         let options = MoveLOptions {
             linear_speed: positive("linear_speed", request.linear_speed)
@@ -281,7 +285,7 @@ fn cartesian(
         };
         budget
             .admit(move_l_duration(&isometries[0], &isometries[1], &options).map_err(classify)?)?;
-        move_l(&isometries[0], &isometries[1], &first, &options, ik, accept)
+        move_l(&isometries[0], &isometries[1], &first, &options, tracker)
     } else {
         let durations = request
             .durations
@@ -289,7 +293,7 @@ fn cartesian(
             .ok_or_else(|| bad("a path through more than 2 poses needs `durations`".into()))?;
         let path = CartesianPath::new(&isometries, &durations).map_err(classify)?;
         budget.admit(path.duration())?;
-        path.track(budget.dt, &first, ik, accept)
+        path.track(budget.dt, &first, tracker)
     }
     .map_err(classify)?;
     serde_json::to_string(&CartesianAnswer {

@@ -1,129 +1,12 @@
-//! Cartesian interpolation: quaternion Slerp and Squad, straight-line moves (MoveL) and
-//! multi-pose paths, mapped to joint space through a caller-given inverse kinematics.
+//! Cartesian motions: straight-line moves (MoveL) and smooth paths through several poses,
+//! mapped to joint space through a caller-given inverse kinematics ([`IkTracker`]).
 
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
+use super::quaternion::{Squad, check_values, slerp};
 use super::{
     EndConditions, PiecewisePoly, TrajError, Trapezoid, check_positive, min_jerk, sample_times,
 };
-
-/// Below this angle between quaternions (rad, in 4-D) Slerp falls back to normalised lerp.
-const SLERP_EPS: f64 = 1e-9;
-
-/// Great-arc interpolation on the unit 3-sphere from `a` (u = 0) to `b` (u = 1), without
-/// choosing the shorter of the two rotations (Squad needs exactly this one). Callers keep
-/// `a · b` well away from -1, where the arc is undefined.
-fn slerp_raw(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, u: f64) -> UnitQuaternion<f64> {
-    let dot = a.coords.dot(&b.coords).clamp(-1.0, 1.0);
-    let theta = dot.acos();
-    let sin = theta.sin();
-    let coords = if sin < SLERP_EPS {
-        a.coords * (1.0 - u) + b.coords * u
-    } else {
-        a.coords * (((1.0 - u) * theta).sin() / sin) + b.coords * ((u * theta).sin() / sin)
-    };
-    UnitQuaternion::new_normalize(Quaternion::from(coords))
-}
-
-/// Spherical linear interpolation from `a` (u = 0) to `b` (u = 1) along the shortest arc:
-/// `b` and `-b` (the same rotation) give the same result.
-pub fn slerp(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, u: f64) -> UnitQuaternion<f64> {
-    if a.coords.dot(&b.coords) < 0.0 {
-        slerp_raw(a, &UnitQuaternion::new_unchecked(-b.into_inner()), u)
-    } else {
-        slerp_raw(a, b, u)
-    }
-}
-
-/// log of a unit quaternion with w >= 0, as the vector part (half the rotation vector).
-fn log(q: &UnitQuaternion<f64>) -> Vector3<f64> {
-    q.scaled_axis() * 0.5
-}
-
-/// exp of a pure quaternion given by its vector part.
-fn exp(v: &Vector3<f64>) -> UnitQuaternion<f64> {
-    UnitQuaternion::from_scaled_axis(v * 2.0)
-}
-
-/// Shoemake's spherical quadrangle interpolation through key orientations at given times.
-///
-/// Keys are flipped into one hemisphere (each within 90° in 4-D of the previous one, so every
-/// segment takes the short way), and the intermediate quaternions are
-/// `s_i = q_i exp(-(log(q_i⁻¹ q_{i+1}) + log(q_i⁻¹ q_{i-1})) / 4)`, with `s = q` at the ends.
-/// The curve passes through every key and is C1 at the keys when neighbouring durations are
-/// equal (with unequal durations the angular velocity jumps in magnitude, not in direction).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Squad {
-    keys: Vec<UnitQuaternion<f64>>,
-    inner: Vec<UnitQuaternion<f64>>,
-    breaks: Vec<f64>,
-}
-
-impl Squad {
-    /// Squad through `keys` (>= 2) with `durations[i]` from key i to key i + 1.
-    pub fn new(keys: &[UnitQuaternion<f64>], durations: &[f64]) -> Result<Self, TrajError> {
-        if keys.len() < 2 {
-            return Err(TrajError::TooFewWaypoints(keys.len()));
-        }
-        if durations.len() != keys.len() - 1 {
-            return Err(TrajError::Length {
-                what: "durations".to_string(),
-                got: durations.len(),
-                expected: keys.len() - 1,
-            });
-        }
-        check_positive("durations", durations)?;
-        for (i, q) in keys.iter().enumerate() {
-            check_values(&format!("orientation keys[{i}]"), q.coords.iter())?;
-        }
-        let mut aligned: Vec<UnitQuaternion<f64>> = Vec::with_capacity(keys.len());
-        for q in keys {
-            let q = match aligned.last() {
-                Some(prev) if prev.coords.dot(&q.coords) < 0.0 => {
-                    UnitQuaternion::new_unchecked(-q.into_inner())
-                }
-                _ => *q,
-            };
-            aligned.push(q);
-        }
-        let m = aligned.len();
-        let inner = (0..m)
-            .map(|i| {
-                if i == 0 || i == m - 1 {
-                    return aligned[i];
-                }
-                let inv = aligned[i].inverse();
-                let sum = log(&(inv * aligned[i + 1])) + log(&(inv * aligned[i - 1]));
-                aligned[i] * exp(&(-sum / 4.0))
-            })
-            .collect();
-        let mut breaks = vec![0.0];
-        for h in durations {
-            breaks.push(breaks[breaks.len() - 1] + h);
-        }
-        Ok(Self {
-            keys: aligned,
-            inner,
-            breaks,
-        })
-    }
-
-    /// Total duration.
-    pub fn duration(&self) -> f64 {
-        self.breaks[self.breaks.len() - 1]
-    }
-
-    /// The orientation at t (clamped to [0, duration]).
-    pub fn eval(&self, t: f64) -> UnitQuaternion<f64> {
-        let n = self.keys.len() - 1;
-        let t = t.clamp(0.0, self.duration());
-        let i = self.breaks[1..n].partition_point(|&b| b <= t);
-        let u = ((t - self.breaks[i]) / (self.breaks[i + 1] - self.breaks[i])).clamp(0.0, 1.0);
-        let outer = slerp_raw(&self.keys[i], &self.keys[i + 1], u);
-        let inner = slerp_raw(&self.inner[i], &self.inner[i + 1], u);
-        slerp_raw(&outer, &inner, 2.0 * u * (1.0 - u))
-    }
-}
 
 /// The time law s(t) of a [`move_l`], from 0 to 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -164,26 +47,50 @@ pub struct CartesianSample {
     pub q: Vec<f64>,
 }
 
-/// Straight-line move from pose `from` to pose `to`: position linear in s, orientation by
-/// shortest-arc Slerp in s, s(t) from the time law with the slowest of the linear and angular
-/// speed limits, sampled every `dt` (end included).
-///
-/// Each sample's joints come from `ik(pose, previous q)` (starting from `q_start`), which
-/// should return the solution nearest the reference so the motion stays on one branch;
-/// `accept_step(previous q, q)` must return false for a jump (e.g. any joint moving more than
-/// a set step), which is reported as a singularity or branch switch.
-pub fn move_l<I, J>(
-    from: &Isometry3<f64>,
-    to: &Isometry3<f64>,
-    q_start: &[f64],
-    options: &MoveLOptions,
-    ik: I,
-    accept_step: J,
-) -> Result<Vec<CartesianSample>, TrajError>
+/// The inverse kinematics a Cartesian motion is mapped to joint space with: each sample's
+/// joints come from `solve_near(pose, previous q)`, and each step must pass `accept_step`.
+pub trait IkTracker {
+    /// A joint solution for `pose`, the one nearest `near` so the motion stays on one branch;
+    /// `None` where the pose is unreachable.
+    fn solve_near(&mut self, pose: &Isometry3<f64>, near: &[f64]) -> Option<Vec<f64>>;
+
+    /// Whether the step from `from` to `to` between two samples is acceptable: `false` for a
+    /// jump (e.g. any joint moving more than a set step), which is reported as a singularity
+    /// or branch switch.
+    fn accept_step(&mut self, from: &[f64], to: &[f64]) -> bool;
+}
+
+/// An [`IkTracker`] made of two closures.
+pub struct IkClosures<I, J> {
+    pub solve_near: I,
+    pub accept_step: J,
+}
+
+impl<I, J> IkTracker for IkClosures<I, J>
 where
     I: FnMut(&Isometry3<f64>, &[f64]) -> Option<Vec<f64>>,
     J: FnMut(&[f64], &[f64]) -> bool,
 {
+    fn solve_near(&mut self, pose: &Isometry3<f64>, near: &[f64]) -> Option<Vec<f64>> {
+        (self.solve_near)(pose, near)
+    }
+
+    fn accept_step(&mut self, from: &[f64], to: &[f64]) -> bool {
+        (self.accept_step)(from, to)
+    }
+}
+
+/// Straight-line move from pose `from` to pose `to`: position linear in s, orientation by
+/// shortest-arc Slerp in s, s(t) from the time law with the slowest of the linear and angular
+/// speed limits, sampled every `dt` (end included), each sample mapped to joints by `ik`
+/// starting from `q_start`.
+pub fn move_l(
+    from: &Isometry3<f64>,
+    to: &Isometry3<f64>,
+    q_start: &[f64],
+    options: &MoveLOptions,
+    ik: impl IkTracker,
+) -> Result<Vec<CartesianSample>, TrajError> {
     let law = move_l_profile(from, to, options)?;
     let (p0, p1) = (from.translation.vector, to.translation.vector);
     let times = sample_times(law.duration(), options.dt)?;
@@ -197,7 +104,7 @@ where
             Isometry3::from_parts(Translation3::from(position), rotation),
         )
     });
-    track(poses, q_start, ik, accept_step)
+    track(poses, q_start, ik)
 }
 
 /// How long [`move_l`] takes from `from` to `to`, s.
@@ -230,21 +137,6 @@ fn move_l_profile(
 fn check_pose(what: &str, pose: &Isometry3<f64>) -> Result<(), TrajError> {
     let values = pose.translation.vector.iter();
     check_values(what, values.chain(pose.rotation.coords.iter()))
-}
-
-/// Rejects the first non-finite value, naming `what`.
-fn check_values<'a>(
-    what: &str,
-    mut values: impl Iterator<Item = &'a f64>,
-) -> Result<(), TrajError> {
-    match values.find(|v| !v.is_finite()) {
-        Some(&value) => Err(TrajError::Invalid {
-            what: what.to_string(),
-            value,
-            requirement: "finite",
-        }),
-        None => Ok(()),
-    }
 }
 
 /// s(t) for a move of `length` metres and `angle` radians.
@@ -307,22 +199,18 @@ impl TimeLawProfile {
 }
 
 /// Solves IK along `poses` from `q_start`, checking each step.
-fn track<P, I, J>(
-    poses: P,
+fn track(
+    poses: impl Iterator<Item = (f64, f64, Isometry3<f64>)>,
     q_start: &[f64],
-    mut ik: I,
-    mut accept_step: J,
-) -> Result<Vec<CartesianSample>, TrajError>
-where
-    P: Iterator<Item = (f64, f64, Isometry3<f64>)>,
-    I: FnMut(&Isometry3<f64>, &[f64]) -> Option<Vec<f64>>,
-    J: FnMut(&[f64], &[f64]) -> bool,
-{
+    mut ik: impl IkTracker,
+) -> Result<Vec<CartesianSample>, TrajError> {
     let mut out: Vec<CartesianSample> = Vec::new();
     for (k, (t, s, pose)) in poses.enumerate() {
         let prev = out.last().map_or(q_start, |x| x.q.as_slice());
-        let q = ik(&pose, prev).ok_or(TrajError::Unreachable { sample: k, s })?;
-        if q.len() != prev.len() || !accept_step(prev, &q) {
+        let q = ik
+            .solve_near(&pose, prev)
+            .ok_or(TrajError::Unreachable { sample: k, s })?;
+        if q.len() != prev.len() || !ik.accept_step(prev, &q) {
             return Err(TrajError::JointJump { sample: k, s });
         }
         out.push(CartesianSample { t, s, pose, q });
@@ -368,137 +256,54 @@ impl CartesianPath {
 
     /// Samples the path every `dt` (end included) and maps it to joints as [`move_l`] does;
     /// `s` in the samples is t / duration.
-    pub fn track<I, J>(
+    pub fn track(
         &self,
         dt: f64,
         q_start: &[f64],
-        ik: I,
-        accept_step: J,
-    ) -> Result<Vec<CartesianSample>, TrajError>
-    where
-        I: FnMut(&Isometry3<f64>, &[f64]) -> Option<Vec<f64>>,
-        J: FnMut(&[f64], &[f64]) -> bool,
-    {
+        ik: impl IkTracker,
+    ) -> Result<Vec<CartesianSample>, TrajError> {
         let total = self.duration();
         let poses = sample_times(total, dt)?
             .into_iter()
             .map(|t| (t, t / total, self.pose(t)));
-        track(poses, q_start, ik, accept_step)
+        track(poses, q_start, ik)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::traj::reference::Rng;
-    use proptest::prelude::*;
-
-    fn random_rotation(rng: &mut Rng) -> UnitQuaternion<f64> {
-        UnitQuaternion::new_normalize(Quaternion::new(
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-            rng.uniform(-1.0, 1.0),
-        ))
-    }
-
-    fn flip(q: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
-        UnitQuaternion::new_unchecked(-q.into_inner())
-    }
-
-    /// Angle between two rotations (q and -q are the same rotation).
-    fn dist(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
-        a.angle_to(b)
-    }
-
-    proptest! {
-        #[test]
-        fn slerp_identities(seed in 0u64..10_000, u in 0.0..=1.0f64) {
-            let mut rng = Rng::new(seed);
-            let (a, b) = (random_rotation(&mut rng), random_rotation(&mut rng));
-            let q = slerp(&a, &b, u);
-            prop_assert!((q.coords.norm() - 1.0).abs() < 1e-12);
-            prop_assert!(dist(&slerp(&a, &b, 0.0), &a) < 1e-7);
-            prop_assert!(dist(&slerp(&a, &b, 1.0), &b) < 1e-7);
-            // Shortest arc: -b gives the same rotations, and the angle is split linearly.
-            prop_assert!(dist(&slerp(&a, &flip(&b), u), &q) < 1e-7);
-            let total = a.angle_to(&b);
-            prop_assert!((a.angle_to(&q) - u * total).abs() < 1e-7);
-            prop_assert!(total <= std::f64::consts::PI + 1e-12);
-        }
-    }
-
-    #[test]
-    fn slerp_of_near_identical_rotations_is_finite() {
-        let a = UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3);
-        let b = a * UnitQuaternion::from_euler_angles(1e-13, 0.0, 0.0);
-        let q = slerp(&a, &b, 0.5);
-        assert!(q.coords.iter().all(|c| c.is_finite()) && dist(&q, &a) < 1e-12);
-    }
-
-    fn keys(seed: u64, n: usize) -> Vec<UnitQuaternion<f64>> {
-        // Random steps of under ~1 rad, with random sign flips of the stored quaternions.
-        let mut rng = Rng::new(seed);
-        let mut q = random_rotation(&mut rng);
-        (0..n)
-            .map(|i| {
-                let axis = Vector3::new(
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(-1.0, 1.0),
-                    rng.uniform(-1.0, 1.0),
-                );
-                q *= UnitQuaternion::from_scaled_axis(axis * 0.6);
-                if i % 2 == 1 { flip(&q) } else { q }
-            })
-            .collect()
-    }
-
-    #[test]
-    fn squad_passes_through_keys_and_is_smooth() {
-        let k = keys(3, 6);
-        let h = vec![0.5; 5];
-        let sq = Squad::new(&k, &h).expect("ok");
-        for (i, key) in k.iter().enumerate() {
-            let q = sq.eval(0.5 * i as f64);
-            assert!(dist(&q, key) < 1e-9, "key {i}");
-            assert!((q.coords.norm() - 1.0).abs() < 1e-12);
-        }
-        // C0 everywhere and C1 at the keys: one-sided angular velocities agree.
-        let e = 1e-6;
-        for i in 1..5 {
-            let t = 0.5 * i as f64;
-            let c = sq.eval(t);
-            let w_left = (sq.eval(t - e).inverse() * c).scaled_axis() / e;
-            let w_right = (c.inverse() * sq.eval(t + e)).scaled_axis() / e;
-            assert!(
-                (w_left - w_right).norm() < 1e-4 * w_left.norm().max(1.0),
-                "key {i}"
-            );
-        }
-        // No jumps between keys: consecutive samples stay close.
-        let n = 2000;
-        for i in 0..n {
-            let (t0, t1) = (2.5 * i as f64 / n as f64, 2.5 * (i + 1) as f64 / n as f64);
-            assert!(dist(&sq.eval(t0), &sq.eval(t1)) < 0.02);
-        }
-        assert!(Squad::new(&k[..1], &[]).is_err());
-        assert!(Squad::new(&k, &[0.5; 4]).is_err());
-    }
-
-    #[test]
-    fn squad_of_two_keys_is_slerp() {
-        let k = keys(8, 2);
-        let sq = Squad::new(&k, &[2.0]).expect("ok");
-        for i in 0..=10 {
-            let u = i as f64 / 10.0;
-            assert!(dist(&sq.eval(2.0 * u), &slerp(&k[0], &k[1], u)) < 1e-9);
-        }
-    }
+    use crate::traj::quaternion::tests::keys;
 
     /// IK of a 3-joint Cartesian "robot": q is the position, orientation ignored.
     fn xyz_ik(pose: &Isometry3<f64>, _near: &[f64]) -> Option<Vec<f64>> {
         let p = pose.translation.vector;
         (p.norm() < 2.0).then(|| vec![p.x, p.y, p.z])
+    }
+
+    /// [`xyz_ik`], accepting every step.
+    fn any_step() -> impl IkTracker {
+        IkClosures {
+            solve_near: xyz_ik,
+            accept_step: |_: &[f64], _: &[f64]| true,
+        }
+    }
+
+    /// [`xyz_ik`], accepting steps of under 5 cm on every axis.
+    fn small_steps() -> impl IkTracker {
+        IkClosures {
+            solve_near: xyz_ik,
+            accept_step: |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.05),
+        }
+    }
+
+    /// A min-jerk MoveL from `from` to `to`, from q = 0.
+    fn min_jerk_move(
+        from: &Isometry3<f64>,
+        to: &Isometry3<f64>,
+        ik: impl IkTracker,
+    ) -> Result<Vec<CartesianSample>, TrajError> {
+        move_l(from, to, &[0.0; 3], &options(TimeLaw::MinJerk), ik)
     }
 
     fn options(time_law: TimeLaw) -> MoveLOptions {
@@ -525,10 +330,8 @@ mod tests {
                 angular_acceleration: 2.0,
             },
         ] {
-            let out = move_l(&from, &to, &[0.0; 3], &options(law), xyz_ik, |a, b| {
-                a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.05)
-            })
-            .expect("reachable");
+            let out =
+                move_l(&from, &to, &[0.0; 3], &options(law), small_steps()).expect("reachable");
             let last = out.last().expect("samples");
             assert_eq!(last.s, 1.0);
             assert!((last.pose.translation.vector - to.translation.vector).norm() < 1e-12);
@@ -555,15 +358,7 @@ mod tests {
     fn move_l_reports_unreachable_and_jumps() {
         let from = Isometry3::translation(0.0, 0.0, 0.0);
         let to = Isometry3::translation(3.0, 0.0, 0.0);
-        let e = move_l(
-            &from,
-            &to,
-            &[0.0; 3],
-            &options(TimeLaw::MinJerk),
-            xyz_ik,
-            |_, _| true,
-        )
-        .unwrap_err();
+        let e = min_jerk_move(&from, &to, any_step()).unwrap_err();
         let TrajError::Unreachable { sample, s } = e else {
             panic!("{e}")
         };
@@ -571,47 +366,28 @@ mod tests {
         assert!(s >= 2.0 / 3.0 && sample > 0);
         assert!(e.to_string().starts_with("pose unreachable at sample"));
         // A branch switch half-way: the IK flips the sign of joint 0 beyond x = 1.
-        let flip_ik = |p: &Isometry3<f64>, _: &[f64]| {
-            let x = p.translation.vector.x;
-            Some(vec![if x > 1.0 { -x } else { x }, 0.0, 0.0])
+        let flip_ik = IkClosures {
+            solve_near: |p: &Isometry3<f64>, _: &[f64]| {
+                let x = p.translation.vector.x;
+                Some(vec![if x > 1.0 { -x } else { x }, 0.0, 0.0])
+            },
+            accept_step: |a: &[f64], b: &[f64]| (a[0] - b[0]).abs() < 0.1,
         };
         let to = Isometry3::translation(1.5, 0.0, 0.0);
-        let e = move_l(
-            &from,
-            &to,
-            &[0.0; 3],
-            &options(TimeLaw::MinJerk),
-            flip_ik,
-            |a, b| (a[0] - b[0]).abs() < 0.1,
-        )
-        .unwrap_err();
+        let e = min_jerk_move(&from, &to, flip_ik).unwrap_err();
         let TrajError::JointJump { s, .. } = e else {
             panic!("{e}")
         };
         assert!((s * 1.5 - 1.0).abs() < 0.02, "{s}");
         let bad = Isometry3::translation(f64::NAN, 0.0, 0.0);
-        let e = move_l(
-            &from,
-            &bad,
-            &[0.0; 3],
-            &options(TimeLaw::MinJerk),
-            xyz_ik,
-            |_, _| true,
-        );
         assert_eq!(
-            e.unwrap_err().to_string(),
+            min_jerk_move(&from, &bad, any_step())
+                .unwrap_err()
+                .to_string(),
             "MoveL goal pose = NaN must be finite"
         );
         // No motion at all: one sample.
-        let out = move_l(
-            &from,
-            &from,
-            &[0.0; 3],
-            &options(TimeLaw::MinJerk),
-            xyz_ik,
-            |_, _| true,
-        )
-        .expect("ok");
+        let out = min_jerk_move(&from, &from, any_step()).expect("ok");
         assert_eq!(out.len(), 1);
     }
 
@@ -630,9 +406,7 @@ mod tests {
             assert!(got.rotation.angle_to(&p.rotation) < 1e-9);
         }
         let out = path
-            .track(0.05, &[0.0, 0.1, 0.0], xyz_ik, |a, b| {
-                a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.05)
-            })
+            .track(0.05, &[0.0, 0.1, 0.0], small_steps())
             .expect("ok");
         assert_eq!(out.len(), 61);
         assert_eq!(out.last().map(|x| x.s), Some(1.0));

@@ -14,6 +14,7 @@ mod min_jerk;
 mod min_snap;
 mod poly;
 mod proof;
+mod quaternion;
 #[cfg(test)]
 mod reference;
 mod timing;
@@ -22,12 +23,14 @@ use serde::{Deserialize, Serialize};
 
 pub use bspline::{BSpline, BSplineDegree};
 pub use cartesian::{
-    CartesianPath, CartesianSample, MoveLOptions, Squad, TimeLaw, move_l, move_l_duration, slerp,
+    CartesianPath, CartesianSample, IkClosures, IkTracker, MoveLOptions, TimeLaw, move_l,
+    move_l_duration,
 };
 pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
 pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, check_sample_count, sample_times};
 pub use proof::{Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven};
+pub use quaternion::{Squad, slerp};
 pub use timing::{Trapezoid, allocate_durations, time_scale};
 
 /// Why a trajectory could not be built or sampled.
