@@ -27,14 +27,14 @@ pub(super) fn compose(outer: &[f64], inner: &[f64]) -> Vec<f64> {
     acc
 }
 
-/// `p(σ)` by Horner's rule.
-pub(super) fn horner(p: &[f64], s: f64) -> f64 {
-    p.iter().rev().fold(0.0, |acc, &c| acc * s + c)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `p(σ)` by Horner's rule.
+    fn horner(p: &[f64], s: f64) -> f64 {
+        p.iter().rev().fold(0.0, |acc, &c| acc * s + c)
+    }
 
     #[test]
     fn composition_matches_evaluation() {

@@ -28,7 +28,7 @@ pub(super) fn quadratic_law(
     for (i, iv) in grid.intervals.iter().enumerate() {
         if !iv.stationary {
             let (r0, r1) = (x[i].sqrt(), x[i + 1].sqrt());
-            if !(r0 + r1 > 0.0) {
+            if r0 + r1 <= 0.0 || (r0 + r1).is_nan() {
                 return Err(TrajError::Numerical("retiming (the path speed stays zero)"));
             }
             // u(σ) = u_i + Δ (α σ + β σ²): starts at speed √x_i, ends at √x_{i+1}.
