@@ -84,9 +84,12 @@ fn assert_within_limits(r: &Retimed, v_max: &[f64], a_max: &[f64]) {
     assert!(sampled > 0.999, "{sampled}");
 }
 
+/// From, to, v_max, a_max.
+type SegmentCase<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+
 #[test]
 fn one_straight_segment_takes_the_trapezoid_time() {
-    let cases: [(&[f64], &[f64], &[f64], &[f64]); 4] = [
+    let cases: [SegmentCase; 4] = [
         // Long move: trapezoid, joint 0 limits both.
         (&[0.0, 0.0], &[3.0, 1.0], &[1.0, 1.0], &[2.0, 2.0]),
         // Short move: triangle.
