@@ -162,12 +162,12 @@ fn the_frame_places_every_cylinder_on_its_fk_frame() {
     let q = [0.3, -0.5, 0.4, 0.2, 0.6, -0.1];
     let frame = frame_of(&scene, &q);
     let robot = &scene.robot;
-    // The pedestal, then the robot's cylinders.
-    assert_eq!(frame.cylinders.len(), robot.cylinders.len() + 1);
+    // The robot's cylinders, the base column among them: the model is what is drawn.
+    assert_eq!(frame.cylinders.len(), robot.cylinders.len());
     assert_eq!(frame.spheres.len(), scene.obstacles.len());
     let frames = robot.fk(&q);
-    for (c, instance) in robot.cylinders.iter().zip(frame.cylinders.iter().skip(1)) {
-        let pose = frames[c.frame - 1];
+    for (c, instance) in robot.cylinders.iter().zip(&frame.cylinders) {
+        let pose = *robot.frame_pose(&frames, c.frame);
         let axis = pose.rotation.matrix().column(c.axis.index()).into_owned();
         let p0 = pose.translation.vector + axis * c.from;
         let p1 = pose.translation.vector + axis * c.to;
