@@ -54,7 +54,7 @@ fn random_free_q(
 
 /// Scene `index`: 4–12 balls in the arm's reach, a free start and a free joint goal: uniform
 /// when `index % 3 == 0`, else within 1.2 rad (`index % 3 == 1`) or 0.6 rad of the start per
-/// joint (the seed's RRT, steered along the start–goal line in 0.2° steps, rarely reaches a
+/// joint (the goal-steered RRT, steered along the start–goal line in 0.2° steps, rarely reaches a
 /// uniform goal).
 fn random_scene(index: u64) -> Scene {
     let mut rng = ChaCha8Rng::seed_from_u64(0xa53 ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));

@@ -209,7 +209,7 @@ fn scratch_file(name: &str, text: &str) -> String {
 /// Found by the `jsonl` and `traj_request` fuzz targets: serde's "unknown field" message
 /// quotes the key, and a JSON `\n` escape in it printed a two-line error. The same held for
 /// a scene's planner name, method name or scene name (TOML escapes). Every failure is one
-/// line (CONTRACT.md): line breaks are now escaped.
+/// line (README, "Commands"): line breaks are now escaped.
 #[test]
 fn messages_quoting_user_text_stay_one_line() {
     let one_line = |(code, err): (Option<i32>, String), needle: &str| {

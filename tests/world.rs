@@ -20,7 +20,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const CLEARANCE: f64 = 0.01;
-/// The base column of CONTRACT.md: world z from 0 to 0.40 m.
+/// The built-in base column: world z from 0 to 0.40 m.
 const COLUMN: LinkCylinder = LinkCylinder {
     frame: 0,
     axis: Axis::Z,

@@ -1,4 +1,4 @@
-//! The command line of CONTRACT.md. Exit status: 0 success, 1 the job could not be done,
+//! The command line (README, "Commands"). Exit status: 0 success, 1 the job could not be done,
 //! 2 bad input; every failure prints one line on stderr.
 
 mod bench;

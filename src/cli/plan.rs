@@ -1,4 +1,4 @@
-//! `armviz plan`: the plan JSON of CONTRACT.md.
+//! `armviz plan`: the plan JSON (README, "Commands").
 
 use std::path::PathBuf;
 

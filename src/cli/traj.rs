@@ -16,7 +16,7 @@ use crate::traj::{
     check_sample_count, min_snap, move_l, move_l_duration, time_scale,
 };
 
-/// The request of CONTRACT.md, plus limit and pose keys (README documents them).
+/// The trajectory request (README, "Trajectory requests"), with its limit and pose keys.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TrajRequest {

@@ -1,4 +1,4 @@
-//! Scene and robot files (CONTRACT.md): reading, validation, writing, and the built-in assets.
+//! Scene and robot files (README, "Files"): reading, validation, writing, and the built-in assets.
 
 mod assets;
 mod check;

@@ -1,4 +1,4 @@
-//! The plan as JSON (CONTRACT.md's shape), for the command line and the window alike.
+//! The plan as JSON (README, "Commands"), for the command line and the window alike.
 
 use serde::Serialize;
 
@@ -51,7 +51,7 @@ struct PlanJson<'a> {
     stats: Stats<'a>,
 }
 
-/// The plan in CONTRACT.md's JSON: what `armviz plan` writes and the window exports. Timings
+/// The plan JSON (README, "Commands"): what `armviz plan` writes and the window exports. Timings
 /// are written only when `timings` is set; otherwise they are 0, so the same scene and seed
 /// give byte-identical output. Fails only when the scene's `dt` cannot sample the trajectory.
 pub fn plan_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<String, TrajError> {
