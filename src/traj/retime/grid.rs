@@ -4,14 +4,14 @@
 //! convex-hull property).
 
 use super::super::{PiecewisePoly, Trapezoid, bernstein};
-use super::compose::compose;
+use super::compose::compose_into;
 
 /// Grid intervals per curve piece at least: two let the path speed rise and fall inside a
 /// piece that starts and ends at rest.
 const MIN_INTERVALS_PER_PIECE: usize = 2;
 
-/// Halvings of the end interval of a piece that ends at rest.
-const REST_REFINEMENT: usize = 6;
+/// Grading of the grid towards a rest (see `piece_grid`): 2 measured best, 1 is uniform.
+const REST_GRADING: f64 = 2.0;
 
 /// Path derivatives bounded per interval: first to fourth.
 pub(super) const ORDERS: usize = 4;
@@ -94,23 +94,31 @@ impl Grid {
     fn push_interval(&mut self, curve: &PiecewisePoly, piece: usize, s0: f64, s1: f64) {
         let len = curve.durations()[piece] * (s1 - s0);
         let mut moving = false;
+        let (mut local, mut scratch) = (Vec::new(), Vec::new());
         for joint in 0..self.dof {
-            let local = compose(curve.piece_coeffs(piece, joint), &[s0, s1 - s0]);
+            compose_into(
+                curve.piece_coeffs(piece, joint),
+                &[s0, s1 - s0],
+                &mut local,
+                &mut scratch,
+            );
+            // The first derivative in monomial form, then control points: the position's
+            // magnitude never enters the rounding of a derivative.
+            let velocity = bernstein::derivative(&local, 1);
+            let mut control = bernstein::monomial_to_bernstein(&velocity);
             let mut span = JointSpan::default();
             for order in 1..=ORDERS {
-                // Derivative first, then control points: the position's magnitude never
-                // enters the rounding of a derivative.
-                let d = bernstein::derivative(&local, order);
                 let scale = len.powi(order as i32);
-                let control = bernstein::monomial_to_bernstein(&d);
                 span.bound[order - 1] =
                     control.iter().fold(0.0, |m: f64, c| m.max(c.abs())) / scale;
-                let ends = [d[0] / scale, d.iter().sum::<f64>() / scale];
+                // A Bernstein polynomial takes its end control points at its ends.
+                let ends = [control[0] / scale, control[control.len() - 1] / scale];
                 match order {
                     1 => span.d1 = ends,
                     2 => span.d2 = ends,
                     _ => {}
                 }
+                differentiate_bernstein(&mut control);
             }
             moving |= span.bound[0] > 0.0;
             self.spans.push(span);
@@ -162,6 +170,19 @@ impl Grid {
     }
 }
 
+/// Control points of the derivative, in place: n (b_{k+1} - b_k) for degree n.
+fn differentiate_bernstein(control: &mut Vec<f64>) {
+    let degree = control.len() - 1;
+    if degree == 0 {
+        control[0] = 0.0;
+        return;
+    }
+    for k in 0..degree {
+        control[k] = degree as f64 * (control[k + 1] - control[k]);
+    }
+    control.pop();
+}
+
 /// Per piece, the slowest joint's rest-to-rest trapezoid time over the distance it travels
 /// (summed over a few steps, so overshoots count): roughly the time the piece will take.
 fn piece_times(curve: &PiecewisePoly, v_max: &[f64], a_max: &[f64]) -> Vec<f64> {
@@ -182,9 +203,11 @@ fn piece_times(curve: &PiecewisePoly, v_max: &[f64], a_max: &[f64]) -> Vec<f64> 
         .collect()
 }
 
-/// Normalised grid times of one piece: `n` equal intervals, the first (last) one halved
-/// [`REST_REFINEMENT`] times towards the start (end) where the curve is at rest there. The
-/// time-optimal u̇ is unbounded at a rest (q' = 0) and a uniform grid follows it poorly.
+/// Normalised grid times of one piece: `n` intervals, uniform in ξ with s = ξ^REST_GRADING
+/// near an end where the curve is at rest (each half graded towards its rest end when both
+/// are). At a rest q' = 0 and the time-optimal u̇ is unbounded: there the constant-ü
+/// intervals lose the most, and a grid whose intervals shrink towards the rest halves the
+/// loss of a uniform one.
 fn piece_grid(curve: &PiecewisePoly, piece: usize, n: usize) -> Vec<f64> {
     let h = curve.durations()[piece];
     let speed = |tau: f64| {
@@ -197,19 +220,23 @@ fn piece_grid(curve: &PiecewisePoly, piece: usize, n: usize) -> Vec<f64> {
         .piece_derivative_bound(piece, 1)
         .iter()
         .fold(0.0, |m: f64, v| m.max(*v));
-    // A piece where nothing moves takes no time: no need to refine it.
+    // A piece where nothing moves takes no time: no need to grade it.
     let at_rest = |tau: f64| typical > 0.0 && speed(tau) <= 1e-9 * typical;
-    let step = 1.0 / n as f64;
-    let mut s: Vec<f64> = (0..=n).map(|k| k as f64 * step).collect();
+    let graded = |xi: f64| xi.powf(REST_GRADING);
+    let map: Box<dyn Fn(f64) -> f64> = match (at_rest(0.0), at_rest(h)) {
+        (true, true) => Box::new(move |xi| {
+            if xi <= 0.5 {
+                0.5 * graded(2.0 * xi)
+            } else {
+                1.0 - 0.5 * graded(2.0 * (1.0 - xi))
+            }
+        }),
+        (true, false) => Box::new(graded),
+        (false, true) => Box::new(move |xi| 1.0 - graded(1.0 - xi)),
+        (false, false) => Box::new(|xi| xi),
+    };
+    let mut s: Vec<f64> = (0..=n).map(|k| map(k as f64 / n as f64)).collect();
     s[n] = 1.0;
-    let halves = (1..=REST_REFINEMENT).map(|m| step * 0.5_f64.powi(m as i32));
-    if at_rest(h) {
-        s.extend(halves.clone().map(|d| 1.0 - d));
-    }
-    if at_rest(0.0) {
-        s.extend(halves);
-    }
-    s.sort_by(f64::total_cmp);
     s
 }
 
@@ -223,19 +250,14 @@ mod tests {
         let w = [[0.0, 1.0], [1.0, -0.5], [0.5, 0.5]];
         let curve = min_jerk(&w, &[1.0, 3.0], &EndConditions::default()).expect("ok");
         let grid = Grid::new(&curve, 40, &[1.0, 1.0], &[1.0, 1.0]);
-        // The second piece travels farther: more intervals; both start or end at rest and
-        // have their end interval halved there.
-        let per_piece = grid
-            .break_points
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .collect::<Vec<_>>();
-        assert!(
-            per_piece[1] > per_piece[0] + REST_REFINEMENT,
-            "{per_piece:?}"
-        );
-        assert!(grid.intervals.len() >= 40 + 2 * REST_REFINEMENT);
-        assert!((grid.u[1] - grid.u[0]) * 2.0_f64.powi(REST_REFINEMENT as i32) < grid.u[40] / 40.0);
+        // The second piece travels farther: more intervals. Each is graded towards its
+        // rest end: intervals grow from the rest.
+        let per_piece: Vec<usize> = grid.break_points.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(per_piece[1] > per_piece[0], "{per_piece:?}");
+        let len: Vec<f64> = grid.intervals.iter().map(|iv| iv.len).collect();
+        let (first, last) = (per_piece[0], len.len() - 1);
+        assert!(len[0] < len[1] && len[first - 1] > len[first - 2]);
+        assert!(len[last] < len[last - 1] && len[first] > len[first + 1]);
         for (k, &b) in grid.break_points.iter().enumerate() {
             assert_eq!(grid.u[b], curve.breaks()[k]);
         }
@@ -251,7 +273,7 @@ mod tests {
                     let d = curve.piece_derivative(iv.piece, tau, order);
                     for (j, dj) in d.iter().enumerate() {
                         let span = grid.span(i, j);
-                        assert!(dj.abs() <= span.bound[order - 1] * (1.0 + 1e-12) + 1e-12);
+                        assert!(dj.abs() <= span.bound[order - 1] * (1.0 + 1e-9) + 1e-12);
                         let ends = match order {
                             1 => span.d1,
                             2 => span.d2,

@@ -172,32 +172,93 @@ impl Stage {
         }
     }
 
+    /// F(x) = max lower - min upper, the rounding allowance of that difference, the slope
+    /// of the active pieces and the limit to blame.
+    fn gap(&self, x: f64) -> (f64, f64, f64, Source) {
+        let (l, li, u, ui) = self.bounds(x);
+        let (lower, upper) = (&self.lower[li], &self.upper[ui]);
+        let size = |line: &Line| line.offset.abs() + (line.slope * x).abs();
+        (
+            l - u,
+            1e-12 * (size(lower) + size(upper)),
+            lower.slope - upper.slope,
+            self.blame(li, ui),
+        )
+    }
+
     /// Newton's method on F from `x` towards the feasible interval (`up`: from below).
     /// Ok(x, source of the bound, None where x is the start) or Err(source) when empty.
-    fn extreme(&self, mut x: f64, up: bool) -> Result<(f64, Option<Source>), Source> {
-        let start = x;
+    ///
+    /// In exact arithmetic Newton never steps past the root (F is convex); near-vertical
+    /// constraints of very short intervals can make rounding do so, which `rescue` catches.
+    fn extreme(&self, start: f64, up: bool) -> Result<(f64, Option<Source>), Source> {
+        let edge = if up { self.x_hi } else { 0.0 };
+        let (mut x, mut previous) = (start, start);
         for _ in 0..NEWTON_STEPS {
-            let (l, li, u, ui) = self.bounds(x);
-            let gap = l - u;
-            let blame = self.blame(li, ui);
-            // Rounding of the two line values, from the size of their terms.
-            let size = |line: &Line| line.offset.abs() + (line.slope * x).abs();
-            if gap <= 1e-12 * (size(&self.lower[li]) + size(&self.upper[ui])) {
+            let (gap, tol, slope, blame) = self.gap(x);
+            if gap <= tol {
+                // Just past x towards the last infeasible point F must be positive again;
+                // if not, the step overshot and the boundary lies beyond.
+                let past = (previous - x)
+                    .abs()
+                    .min(1e-9 * x.abs().max(f64::MIN_POSITIVE));
+                let probe = x + past.copysign(previous - x);
+                let (probe_gap, probe_tol, ..) = self.gap(probe);
+                if x != start && probe_gap <= probe_tol {
+                    x = self.boundary(probe, previous);
+                }
                 return Ok((x, (x != start).then_some(blame)));
             }
-            let slope = self.lower[li].slope - self.upper[ui].slope;
-            let (edge, towards) = if up {
-                (self.x_hi, slope < 0.0)
-            } else {
-                (0.0, slope > 0.0)
-            };
+            let towards = if up { slope < 0.0 } else { slope > 0.0 };
             if !towards || x == edge {
-                return Err(blame);
+                return if x == start {
+                    Err(blame)
+                } else {
+                    self.rescue(x, previous)
+                        .ok_or(blame)
+                        .map(|x| (x, Some(blame)))
+                };
             }
+            previous = x;
             let next = x - gap / slope;
             x = if up { next.min(edge) } else { next.max(edge) };
         }
-        Err(self.blame(0, 0))
+        Err(self.gap(x).3)
+    }
+
+    /// A feasible point between `a` and `b` (where F > 0) if there is one: F is convex, so
+    /// golden-section search finds its minimum; then the boundary towards `b`.
+    fn rescue(&self, a: f64, b: f64) -> Option<f64> {
+        let phi = 0.5 * (5.0_f64.sqrt() - 1.0);
+        let (mut lo, mut hi) = (a, b);
+        for _ in 0..100 {
+            let (c, d) = (hi - phi * (hi - lo), lo + phi * (hi - lo));
+            if self.gap(c).0 < self.gap(d).0 {
+                hi = d;
+            } else {
+                lo = c;
+            }
+        }
+        let (gap, tol, ..) = self.gap(lo);
+        (gap <= tol).then(|| self.boundary(lo, b))
+    }
+
+    /// Bisection between a feasible `inside` and an infeasible `outside`: the last feasible.
+    fn boundary(&self, mut inside: f64, mut outside: f64) -> f64 {
+        // Enough halvings to come down from a cap of 1e24 to rounding level.
+        for _ in 0..200 {
+            let mid = 0.5 * (inside + outside);
+            if mid == inside || mid == outside {
+                break;
+            }
+            let (gap, tol, ..) = self.gap(mid);
+            if gap <= tol {
+                inside = mid;
+            } else {
+                outside = mid;
+            }
+        }
+        inside
     }
 }
 
