@@ -2,7 +2,9 @@
 
 use std::hint::black_box;
 
-use armviz::traj::{EndConditions, MinSnapOptions, min_jerk, min_snap};
+use armviz::traj::{
+    EndConditions, MinSnapOptions, RetimeLimits, RetimeOptions, min_jerk, min_snap, retime,
+};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
 /// `n` waypoints of 6 joints on a smooth, non-repeating curve, 0.1 s apart.
@@ -38,5 +40,26 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, bench_retime);
+
+/// Time-optimal retiming of a 5 s, 6-joint min-jerk curve through 8 waypoints under
+/// v_max = 1 rad/s, a_max = 2 rad/s² (the result lasts 5.8 s), then sampling it at 1 kHz.
+fn bench_retime(c: &mut Criterion) {
+    let (mut w, _) = problem(8);
+    w.iter_mut().flatten().for_each(|q| *q *= 0.3);
+    let curve = min_jerk(&w, &[5.0 / 7.0; 7], &EndConditions::default()).expect("solvable");
+    let limits = RetimeLimits {
+        v_max: vec![1.0; 6],
+        a_max: vec![2.0; 6],
+        j_max: None,
+    };
+    let options = RetimeOptions::default();
+    c.bench_function("retime_6dof_5s_then_sample_1khz", |b| {
+        b.iter(|| {
+            let r = retime(black_box(&curve), &limits, &options).expect("feasible");
+            r.trajectory.sample(1e-3).expect("within limits")
+        })
+    });
+}
+
 criterion_main!(benches);
