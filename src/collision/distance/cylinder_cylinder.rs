@@ -5,8 +5,11 @@
 //! the simplex's point v nearest the origin lies in C, so d ≤ |v|; the support point w of C
 //! in direction −v minimises v̂·x over C, so d ≥ v̂·w. Iteration stops when the bracket is
 //! narrower than [`CYLINDER_DISTANCE_TOLERANCE`]; the reported distance is the lower end, so it
-//! never overstates the clearance. parry3d's GJK is f32 and stops at a relative gap of about
-//! 1e-3, too loose for a distance exact to 1e-6 m.
+//! never overstates the clearance. Near contact (closer than about 1e-3 m) GJK stalls with the
+//! bracket open, as the direction of its tiny v is poorly determined; a last step then tries the
+//! cylinders' own normals at the witnesses (see [`polish`]), which keeps the bracket under
+//! 1e-7 m in the tests down to 1e-8 m apart. parry3d's GJK is f32 and stops at a relative gap
+//! of about 1e-3 (0.7 % seen), too loose for a distance exact to 1e-6 m.
 //!
 //! A cheap lower bound prunes pairs first: each cylinder lies inside the capsule of its axis
 //! segment and radius, so the distance of the two axis segments minus both radii is never more
@@ -39,7 +42,10 @@ fn support(cylinder: &PosedCylinder, n: &Vector3<f64>) -> Point3<f64> {
     } else {
         cylinder.base
     };
-    let radial = n - cylinder.axis * along;
+    // A second projection: for n almost along the axis the first leaves rounding noise that,
+    // scaled up to the radius, would point out of the end face.
+    let mut radial = n - cylinder.axis * along;
+    radial -= cylinder.axis * radial.dot(&cylinder.axis);
     let norm = radial.norm();
     if norm > 0.0 {
         end + radial * (cylinder.radius / norm)
@@ -186,7 +192,8 @@ impl Simplex {
     }
 
     /// Adds `vertex` and reduces the simplex to the face carrying its point nearest the origin,
-    /// which it returns; `None` when the origin lies inside the tetrahedron (the shapes overlap).
+    /// which it returns; `None` when the origin lies inside the tetrahedron (the shapes overlap;
+    /// the weights are then the origin's, so the witnesses are one point of both).
     fn push_and_reduce(&mut self, vertex: Vertex) -> Option<Vector3<f64>> {
         self.vertices[self.len] = vertex;
         self.len += 1;
@@ -200,7 +207,8 @@ impl Simplex {
             2 => nearest_on_segment(&w, 0, 1),
             3 => nearest_on_triangle(&w, 0, 1, 2),
             _ => {
-                if origin_inside_tetrahedron(&w) {
+                if let Some(weights) = origin_in_tetrahedron(&w) {
+                    self.weights = weights;
                     return None;
                 }
                 // Outside (or flat): the nearest point is on one of the faces.
@@ -232,29 +240,64 @@ impl Simplex {
     }
 }
 
-/// True when the origin lies in the tetrahedron (barycentric coordinates by Cramer's rule);
-/// false for a flat one, whose hull its faces cover.
-fn origin_inside_tetrahedron(w: &[Vector3<f64>; 4]) -> bool {
+/// The barycentric coordinates of the origin in the tetrahedron (Cramer's rule) when it lies
+/// inside; `None` outside, and for a flat one, whose hull its faces cover.
+fn origin_in_tetrahedron(w: &[Vector3<f64>; 4]) -> Option<[f64; 4]> {
     let (e1, e2, e3) = (w[1] - w[0], w[2] - w[0], w[3] - w[0]);
     let det = e1.dot(&e2.cross(&e3));
     let scale = e1.norm() * e2.norm() * e3.norm();
     if det.abs() <= 1e-12 * scale {
-        return false;
+        return None;
     }
     let p = -w[0];
     let b1 = p.dot(&e2.cross(&e3)) / det;
     let b2 = e1.dot(&p.cross(&e3)) / det;
     let b3 = e1.dot(&e2.cross(&p)) / det;
-    b1 >= 0.0 && b2 >= 0.0 && b3 >= 0.0 && b1 + b2 + b3 <= 1.0
+    let b0 = 1.0 - b1 - b2 - b3;
+    (b0 >= 0.0 && b1 >= 0.0 && b2 >= 0.0 && b3 >= 0.0).then_some([b0, b1, b2, b3])
 }
 
-/// The certified bracket [lower, upper] on the distance of two solid cylinders, and the simplex
-/// it came from. Iteration also stops as soon as `settled(lower, upper)` holds.
-fn bracket(
-    a: &PosedCylinder,
-    b: &PosedCylinder,
-    settled: impl Fn(f64, f64) -> bool,
-) -> (f64, f64, Simplex) {
+/// A certified bracket on the distance of two solid cylinders, with a pair of points (on A,
+/// on B) as far apart as its upper end.
+#[derive(Debug, Clone, Copy)]
+struct Bracket {
+    lower: f64,
+    upper: f64,
+    on_a: Point3<f64>,
+    on_b: Point3<f64>,
+}
+
+impl Bracket {
+    fn overlap(at: Point3<f64>) -> Self {
+        Bracket {
+            lower: 0.0,
+            upper: 0.0,
+            on_a: at,
+            on_b: at,
+        }
+    }
+
+    fn is_tight(&self) -> bool {
+        self.upper - self.lower <= CYLINDER_DISTANCE_TOLERANCE
+    }
+
+    /// Narrows the upper end with the points `on_a` (in A) and `on_b` (in B).
+    fn offer(&mut self, on_a: Point3<f64>, on_b: Point3<f64>) {
+        let d = (on_a - on_b).norm();
+        if d < self.upper {
+            *self = Bracket {
+                upper: d,
+                on_a,
+                on_b,
+                ..*self
+            };
+        }
+    }
+}
+
+/// The certified bracket on the distance of two solid cylinders. Iteration also stops as soon
+/// as `settled(lower, upper)` holds.
+fn bracket(a: &PosedCylinder, b: &PosedCylinder, settled: impl Fn(f64, f64) -> bool) -> Bracket {
     let (ca, _) = a.bounding_sphere();
     let (cb, _) = b.bounding_sphere();
     let towards = cb - ca;
@@ -272,7 +315,7 @@ fn bracket(
         let norm = v.norm();
         upper = upper.min(norm);
         if norm == 0.0 {
-            return (0.0, 0.0, simplex);
+            return Bracket::overlap(simplex.witnesses().0);
         }
         let w = cso_support(a, b, &-v);
         lower = lower.max(v.dot(&w.w) / norm);
@@ -284,16 +327,80 @@ fn bracket(
         }
         match simplex.push_and_reduce(w) {
             Some(nearest) => v = nearest,
-            None => return (0.0, 0.0, simplex),
+            None => return Bracket::overlap(simplex.witnesses().0),
         }
     }
-    (lower, upper, simplex)
+    let (on_a, on_b) = simplex.witnesses();
+    let mut found = Bracket {
+        lower,
+        upper: (on_a - on_b).norm(),
+        on_a,
+        on_b,
+    };
+    if !found.is_tight() && !settled(found.lower, found.upper) {
+        polish(a, b, &mut found);
+    }
+    found
+}
+
+/// The point of the solid cylinder nearest `p`.
+fn project(cylinder: &PosedCylinder, p: &Point3<f64>) -> Point3<f64> {
+    let w = p - cylinder.base;
+    let h = w.dot(&cylinder.axis);
+    let radial = w - cylinder.axis * h;
+    let norm = radial.norm();
+    let radial = if norm > cylinder.radius {
+        radial * (cylinder.radius / norm)
+    } else {
+        radial
+    };
+    cylinder.base + cylinder.axis * h.clamp(0.0, cylinder.length) + radial
+}
+
+/// Outward direction of the mantle through `p` (its offset from the axis).
+fn radial(cylinder: &PosedCylinder, p: &Point3<f64>) -> Vector3<f64> {
+    let w = p - cylinder.base;
+    w - cylinder.axis * w.dot(&cylinder.axis)
+}
+
+/// Closes a bracket that GJK left open. Near contact the direction of v, a tiny difference,
+/// is poorly determined, and so are the lower bounds it gives; the contact normal is then one
+/// of the cylinders' own normals at the witnesses (a face's axis, a mantle's radial direction,
+/// the common normal of two mantles) or the witnesses' difference. Each gives a lower bound by
+/// the support functions, and its support points, projected onto the other cylinder, give
+/// pairs for the upper bound.
+fn polish(a: &PosedCylinder, b: &PosedCylinder, found: &mut Bracket) {
+    let normals = [
+        found.on_a - found.on_b,
+        a.axis,
+        b.axis,
+        a.axis.cross(&b.axis),
+        radial(a, &found.on_a),
+        radial(b, &found.on_b),
+    ];
+    for normal in normals {
+        let Some(unit) = normal.try_normalize(0.0) else {
+            continue;
+        };
+        for m in [unit, -unit] {
+            // m points from B to A: A's lowest point along m, B's highest.
+            let x = support(a, &-m);
+            let y = support(b, &m);
+            found.lower = found.lower.max(m.dot(&(x - y)));
+            let near_x = project(b, &x);
+            found.offer(x, near_x);
+            found.offer(project(a, &near_x), near_x);
+            let near_y = project(a, &y);
+            found.offer(near_y, y);
+            found.offer(near_y, project(b, &near_y));
+        }
+    }
 }
 
 /// Distance between the two solid cylinders, 0 when they overlap; exact to
 /// [`CYLINDER_DISTANCE_TOLERANCE`], never above the true distance.
 pub fn cylinder_cylinder_distance(a: &PosedCylinder, b: &PosedCylinder) -> f64 {
-    bracket(a, b, |_, _| false).0
+    bracket(a, b, |_, _| false).lower
 }
 
 /// The distance and the closest points (on `a`, on `b`); when the cylinders overlap the
@@ -302,9 +409,8 @@ pub fn cylinder_cylinder_closest(
     a: &PosedCylinder,
     b: &PosedCylinder,
 ) -> (f64, Point3<f64>, Point3<f64>) {
-    let (lower, _, simplex) = bracket(a, b, |_, _| false);
-    let (on_a, on_b) = simplex.witnesses();
-    (lower, on_a, on_b)
+    let found = bracket(a, b, |_, _| false);
+    (found.lower, found.on_a, found.on_b)
 }
 
 /// The certified bracket [lower, upper] on the distance, iterating only until it is narrower
@@ -317,8 +423,8 @@ pub fn cylinder_cylinder_bounds(
     stop_above: f64,
     stop_below: f64,
 ) -> (f64, f64) {
-    let (lower, upper, _) = bracket(a, b, |lo, hi| lo >= stop_above || hi < stop_below);
-    (lower, upper)
+    let found = bracket(a, b, |lo, hi| lo >= stop_above || hi < stop_below);
+    (found.lower, found.upper)
 }
 
 /// Whether [`cylinder_cylinder_distance`] is at least `threshold`, deciding as soon as the
@@ -357,4 +463,62 @@ fn segment_distance(a: &PosedCylinder, b: &PosedCylinder) -> f64 {
         s = ((bb - c) / aa).clamp(0.0, 1.0);
     }
     (r + d1 * s - d2 * t).norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tilted() -> PosedCylinder {
+        PosedCylinder {
+            base: Point3::new(0.1, -0.2, 0.3),
+            axis: Vector3::new(0.6, -0.48, 0.64),
+            length: 0.5,
+            radius: 0.2,
+        }
+    }
+
+    /// Directions along the axis up to rounding: the support point must stay on the end face
+    /// (the first projection's noise, scaled to the radius, once pointed out of it).
+    #[test]
+    fn support_along_the_axis_stays_on_the_end_face() {
+        let c = tilted();
+        for k in 0..200 {
+            let wobble = Vector3::new(1.0, -2.0, 0.5 + k as f64) * (k as f64 * 1e-18);
+            let p = support(&c, &(c.axis + wobble));
+            let h = (p - c.base).dot(&c.axis);
+            assert!((h - c.length).abs() < 1e-15, "{h}");
+            assert!(((p - c.base) - c.axis * h).norm() <= c.radius * (1.0 + 1e-15));
+        }
+    }
+
+    #[test]
+    fn a_flat_triangle_is_the_union_of_its_edges() {
+        let w = [
+            Vector3::new(1.0, 1.0, 0.0),
+            Vector3::new(2.0, 1.0, 0.0),
+            Vector3::new(3.0, 1.0, 0.0),
+            Vector3::zeros(),
+        ];
+        let nearest = nearest_on_triangle(&w, 0, 1, 2);
+        assert_eq!(
+            (nearest.point, nearest.len),
+            (Vector3::new(1.0, 1.0, 0.0), 1)
+        );
+    }
+
+    #[test]
+    fn the_origin_inside_a_tetrahedron_has_its_barycentric_weights() {
+        let w = [
+            Vector3::new(1.0, 0.0, -0.5),
+            Vector3::new(-1.0, 1.0, -0.5),
+            Vector3::new(-1.0, -1.0, -0.5),
+            Vector3::new(0.0, 0.0, 1.0),
+        ];
+        let weights = origin_in_tetrahedron(&w).expect("inside");
+        let origin: Vector3<f64> = w.iter().zip(weights).map(|(p, t)| p * t).sum();
+        assert!(origin.norm() < 1e-15 && (weights.iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        let shifted = w.map(|p| p + Vector3::new(0.0, 0.0, 2.0));
+        assert_eq!(origin_in_tetrahedron(&shifted), None);
+    }
 }
