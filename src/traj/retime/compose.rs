@@ -20,16 +20,16 @@ pub(super) fn compose_into(outer: &[f64], inner: &[f64], acc: &mut Vec<f64>, nex
     }
 }
 
-/// [`compose_into`] returning a new vector.
-pub(super) fn compose(outer: &[f64], inner: &[f64]) -> Vec<f64> {
-    let (mut acc, mut next) = (Vec::new(), Vec::new());
-    compose_into(outer, inner, &mut acc, &mut next);
-    acc
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`compose_into`] returning a new vector.
+    fn compose(outer: &[f64], inner: &[f64]) -> Vec<f64> {
+        let (mut acc, mut next) = (Vec::new(), Vec::new());
+        compose_into(outer, inner, &mut acc, &mut next);
+        acc
+    }
 
     /// `p(σ)` by Horner's rule.
     fn horner(p: &[f64], s: f64) -> f64 {
