@@ -286,7 +286,9 @@ proptest! {
                     prop_assert!(max_abs(&sample.qd) <= 1e-7 * scale, "{}: end velocity {:?}", method.name(), sample.qd);
                     prop_assert!(max_abs(&sample.qdd) <= 1e-6 * scale, "{}: end acceleration {:?}", method.name(), sample.qdd);
                 }
-                let samples = traj.sample(0.01).map_err(|e| TestCaseError::fail(e.to_string()))?;
+                // A steep time scaling (k in the thousands) can last hours: bound the count.
+                let dt = (end / 10_000.0).max(0.01);
+                let samples = traj.sample(dt).map_err(|e| TestCaseError::fail(e.to_string()))?;
                 prop_assert_eq!(samples[0].t, 0.0);
                 prop_assert_eq!(samples[samples.len() - 1].t, end);
             }
