@@ -18,7 +18,7 @@ fn parry_min_distance(robot: &Robot, obstacles: &[Ball], ignored: &[usize], q: &
     let frames = robot.fk(q);
     let mut best = f64::INFINITY;
     for c in &robot.cylinders {
-        let frame = frames[c.frame - 1].to_homogeneous();
+        let frame = robot.frame_pose(&frames, c.frame).to_homogeneous();
         let axis = nalgebra::Vector3::from_fn(|r, _| frame[(r, c.axis.index())]);
         let origin = nalgebra::Vector3::new(frame[(0, 3)], frame[(1, 3)], frame[(2, 3)]);
         let centre = origin + axis * (0.5 * (c.from + c.to));
@@ -287,7 +287,11 @@ fn the_event_log_replays_every_iteration() {
             match event.outcome {
                 Outcome::Blocked => {
                     assert!((event.cylinder as usize) < scene.robot.cylinders.len());
-                    assert!((event.obstacle as usize) < scene.obstacles.len());
+                    // A ball, or `u32::MAX` for the floor and the arm's own cylinders.
+                    assert!(
+                        event.obstacle == u32::MAX
+                            || (event.obstacle as usize) < scene.obstacles.len()
+                    );
                     assert!(log.blocked_target(k).is_some());
                 }
                 Outcome::Added | Outcome::Reached => {

@@ -350,9 +350,9 @@ fn joints_spanning_many_turns_do_not_multiply_ik_solutions() {
     );
 }
 
-/// Found by an adversarial run (issue "time-optimal trajectories", item 5): a 7 mm ball beside
-/// a link at the middle of a straight edge made shortcutting leave a waypoint 8.5e-6 rad from
-/// the start. Its segment got 4 ms, a jerk of 1218 rad/s³, and at dt = 10 ms the samples' qdd
+/// Found by an adversarial run (issue "time-optimal trajectories", item 5; the balls-only
+/// model, as there the start is below the floor): a 7 mm ball beside a link at the middle of a
+/// straight edge made shortcutting leave a waypoint 8.5e-6 rad from the start. Its segment got 4 ms, a jerk of 1218 rad/s³, and at dt = 10 ms the samples' qdd
 /// no longer agreed with qd. Now every segment lasts at least `MIN_SEGMENT_DURATION` and the
 /// samples are consistent.
 #[test]
@@ -370,6 +370,9 @@ q = [2.3771331501151174, 2.3198518089118934, -0.9384718898327522, 0.366967425583
 [planner]
 algorithm = "rrt-connect"
 seed = 1
+[world]
+floor = false
+self_collision = false
 "#;
     let scene = armviz::scene::Scene::parse(text, "adversary.toml", None).expect("valid");
     let planned = scene.plan().expect("solvable");

@@ -397,4 +397,3 @@ fn repeated_waypoints_take_no_time() {
     assert!((1.0..1.003).contains(&(d[0] / want[0])) && (1.0..1.003).contains(&(d[2] / want[1])));
     assert_within_limits(&r, &v_max, &a_max);
 }
-
