@@ -3,10 +3,12 @@
 //! scene, replay the search and the trajectory, and jog the arm.
 
 mod files;
+mod history;
 mod jog;
 mod panels;
 mod replay;
 mod state;
+mod status;
 mod viewport;
 mod worker;
 
@@ -16,12 +18,16 @@ mod tests;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use egui::{CentralPanel, CollapsingHeader, Panel, ScrollArea, Ui, ViewportCommand};
+use egui::{
+    CentralPanel, CollapsingHeader, Key, KeyboardShortcut, Modifiers, Panel, Rect, ScrollArea, Ui,
+    ViewportCommand,
+};
 
 use panels::planner::{self, Live};
 use panels::{jog::Pendant, plots::Plots, robot::RobotEditor};
 use replay::{Mode, Replay};
 use state::Model;
+use status::{Message, Tone};
 use viewport::Viewport;
 use worker::{Job, Worker};
 
@@ -81,10 +87,14 @@ struct Startup {
     plan_now: bool,
 }
 
-/// One line at the top of the window: the outcome of the last action.
-struct Status {
-    text: String,
-    error: bool,
+/// What is waiting for an answer about unsaved changes.
+#[derive(Debug, Clone, PartialEq)]
+enum Discard {
+    Quit,
+    /// Open this file.
+    Open(PathBuf),
+    /// Start over on the built-in scene.
+    New,
 }
 
 pub struct ArmvizApp {
@@ -98,12 +108,18 @@ pub struct ArmvizApp {
     live: Live,
     /// The path field of the file bar.
     path_text: String,
-    status: Option<Status>,
+    /// The outcome of the last action other than planning.
+    notice: Option<Message>,
+    /// What became of the last plan request when it brought no plan (cancelled, no thread).
+    plan_note: Option<Message>,
+    /// Plan requests so far, numbering them.
+    plans_requested: u64,
     autosave: Option<PathBuf>,
     autosaved: (Instant, u64),
     /// An autosave newer than the opened file, offered for recovery.
     recover: Option<PathBuf>,
-    confirm_quit: bool,
+    /// Asking whether to drop unsaved changes, and for what.
+    confirm: Option<Discard>,
     quit_confirmed: bool,
     /// False when eframe gave no wgpu render state (the 3D view then says so).
     has_gpu: bool,
@@ -152,11 +168,13 @@ impl ArmvizApp {
                 last_ms: None,
             },
             path_text,
-            status: None,
+            notice: None,
+            plan_note: None,
+            plans_requested: 0,
             autosave: startup.autosave,
             autosaved: (Instant::now(), model.revision),
             recover,
-            confirm_quit: false,
+            confirm: None,
             quit_confirmed: false,
             has_gpu,
             title: String::new(),
@@ -172,17 +190,21 @@ impl ArmvizApp {
     }
 
     fn info(&mut self, text: impl Into<String>) {
-        self.status = Some(Status {
-            text: text.into(),
-            error: false,
-        });
+        self.notice = Some(Message::new(text, Tone::Plain));
     }
 
     fn error(&mut self, text: impl Into<String>) {
-        self.status = Some(Status {
-            text: text.into(),
-            error: true,
-        });
+        self.notice = Some(Message::new(text, Tone::Bad));
+    }
+
+    /// The status bar's line about planning.
+    fn plan_status(&self) -> Option<Message> {
+        status::plan_line(
+            self.worker.busy(),
+            self.plan_note.as_ref(),
+            self.model.plan.as_ref(),
+            self.model.plan_outdated(),
+        )
     }
 
     /// Plans a copy of the scene on a worker thread.
@@ -191,14 +213,29 @@ impl ArmvizApp {
     }
 
     fn request_plan(&mut self, live: bool) {
+        self.plans_requested += 1;
         let job = Job {
             scene: self.model.scene.clone(),
+            number: self.plans_requested,
             revision: self.model.revision,
             live,
         };
-        if let Err(e) = self.worker.request(job) {
-            self.error(e);
-        }
+        self.plan_note = self
+            .worker
+            .request(job)
+            .err()
+            .map(|e| Message::new(e, Tone::Bad));
+    }
+
+    fn cancel_plan(&mut self) {
+        self.worker.cancel();
+        self.plan_note = Some(Message::new(
+            format!(
+                "{} cancelled",
+                status::plan_name(self.plans_requested, false)
+            ),
+            Tone::Plain,
+        ));
     }
 
     /// While an obstacle is dragged: replan if the last live plan fitted the budget, and
@@ -217,6 +254,7 @@ impl ArmvizApp {
         let Some(view) = self.worker.poll() else {
             return;
         };
+        self.plan_note = None;
         if view.live {
             self.live.last_ms = Some(view.elapsed_ms);
             if view.planned().is_some() && self.replay.mode != Mode::Trajectory {
@@ -226,10 +264,9 @@ impl ArmvizApp {
             let iterations = view.log().map_or(0, |l| l.iterations());
             if iterations > 0 {
                 self.replay.start_tree(iterations);
-            }
-            match &view.outcome {
-                Ok(_) => self.info(format!("planned in {:.0} ms", view.elapsed_ms)),
-                Err(message) => self.error(format!("planning failed: {message}")),
+            } else {
+                // Nothing to replay: show the arm where the pendant has it.
+                self.replay = Replay::default();
             }
         }
         self.model.plan = Some(view);
@@ -270,6 +307,78 @@ impl ArmvizApp {
         self.worker.cancel();
         self.model.replace(scene, path, dirty);
         self.replay = Default::default();
+        self.live.last_ms = None;
+        self.plan_note = None;
+    }
+
+    /// Carries out `discard` now, or asks first when the scene has unsaved changes.
+    fn unless_unsaved(&mut self, discard: Discard, ctx: &egui::Context) {
+        if self.model.is_dirty() && !(discard == Discard::Quit && self.quit_confirmed) {
+            self.confirm = Some(discard);
+        } else {
+            self.discard(discard, ctx);
+        }
+    }
+
+    /// Drops the scene's unsaved changes for `discard`.
+    fn discard(&mut self, discard: Discard, ctx: &egui::Context) {
+        match discard {
+            Discard::Quit => {
+                self.quit_confirmed = true;
+                self.drop_autosave();
+                ctx.send_viewport_cmd(ViewportCommand::Close);
+            }
+            Discard::Open(path) => panels::files::open_now(self, &path),
+            Discard::New => panels::files::new_now(self),
+        }
+    }
+
+    /// A modal dialog is up: the keys of the window wait.
+    fn modal_open(&self) -> bool {
+        self.confirm.is_some() || self.recover.is_some()
+    }
+
+    fn undo(&mut self) {
+        if !self.model.undo() {
+            self.info("nothing to undo");
+        }
+    }
+
+    fn redo(&mut self) {
+        if !self.model.redo() {
+            self.info("nothing to redo");
+        }
+    }
+
+    /// The window's keys. Those a text field uses itself (undo, Delete) wait while one is
+    /// being typed into.
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        if self.modal_open() {
+            return;
+        }
+        let shortcut = |modifiers, key| {
+            ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(modifiers, key)))
+        };
+        if shortcut(Modifiers::COMMAND, Key::S) {
+            panels::files::save(self);
+        }
+        if shortcut(Modifiers::COMMAND, Key::O) {
+            panels::files::open(self, ctx);
+        }
+        if ctx.text_edit_focused() {
+            return;
+        }
+        // Ctrl+Shift+Z first: Ctrl+Z alone would match it too (shift is ignored).
+        if shortcut(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)
+            || shortcut(Modifiers::COMMAND, Key::Y)
+        {
+            self.redo();
+        } else if shortcut(Modifiers::COMMAND, Key::Z) {
+            self.undo();
+        }
+        if shortcut(Modifiers::NONE, Key::Delete) {
+            self.model.remove_selected();
+        }
     }
 
     /// Removes the autosave: the session ended cleanly or the user discarded it.
@@ -317,30 +426,26 @@ impl ArmvizApp {
             let frame = self.scene_frame();
             self.viewport.paint(ui, rect, frame);
         }
-        let caption = match (
-            self.replay.mode,
-            self.model.plan.as_ref().and_then(|p| p.log()),
-        ) {
-            (Mode::Tree, Some(log)) => format!(
-                "tree growth · iteration {} / {}",
-                self.replay.iteration,
-                log.iterations().saturating_sub(1)
-            ),
-            (Mode::Trajectory, Some(_)) => format!("trajectory · t = {:.2} s", self.replay.t),
-            _ => "pendant pose".to_string(),
-        };
+        let caption = panels::replay::caption(&self.replay, self.model.plan.as_ref());
         let caption = if self.has_gpu {
             caption
         } else {
             format!("{caption} · no 3D view (no wgpu renderer)")
         };
-        ui.painter().text(
+        // A label rather than painted text, so assistive technology (and tests) read it.
+        let header = Rect::from_min_size(
             rect.left_top() + egui::vec2(10.0, 8.0),
-            egui::Align2::LEFT_TOP,
-            caption,
-            egui::FontId::proportional(14.0),
-            egui::Color32::from_gray(220),
+            egui::vec2(rect.width() - 20.0, 20.0),
         );
+        let text = egui::RichText::new(caption)
+            .size(14.0)
+            .color(egui::Color32::from_gray(220));
+        let place = egui::UiBuilder::new()
+            .max_rect(header)
+            .layout(egui::Layout::left_to_right(egui::Align::Min));
+        ui.scope_builder(place, |ui| {
+            ui.add(egui::Label::new(text).selectable(false).truncate())
+        });
     }
 
     fn scene_panel(&mut self, ui: &mut Ui) {
@@ -360,10 +465,7 @@ impl ArmvizApp {
                 .show(ui, |ui| {
                     match planner::show(ui, &mut self.model, self.worker.busy(), &mut self.live) {
                         Some(planner::Action::Plan) => self.plan(),
-                        Some(planner::Action::Cancel) => {
-                            self.worker.cancel();
-                            self.info("planning cancelled");
-                        }
+                        Some(planner::Action::Cancel) => self.cancel_plan(),
                         None => {}
                     }
                 });
@@ -391,6 +493,17 @@ impl ArmvizApp {
     }
 }
 
+/// The widget whose edits are one undo step: the one being dragged, or the text field being
+/// typed into.
+fn gesture(ctx: &egui::Context) -> Option<history::Gesture> {
+    let id = ctx.dragged_id().or_else(|| {
+        ctx.text_edit_focused()
+            .then(|| ctx.memory(|m| m.focused()))
+            .flatten()
+    })?;
+    Some(id.value())
+}
+
 impl eframe::App for ArmvizApp {
     fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
@@ -402,13 +515,19 @@ impl eframe::App for ArmvizApp {
             && !self.quit_confirmed
         {
             ctx.send_viewport_cmd(ViewportCommand::CancelClose);
-            self.confirm_quit = true;
+            self.confirm = Some(Discard::Quit);
         }
         self.update_title(&ctx);
+        self.shortcuts(&ctx);
+        self.model.history.set_gesture(gesture(&ctx));
 
         Panel::top("file bar").show(ui, |ui| {
             panels::files::bar(ui, self, frame.wgpu_render_state())
         });
+        Panel::bottom("status bar")
+            .resizable(false)
+            .exact_size(ui.spacing().interact_size.y + 8.0)
+            .show(ui, |ui| panels::status::bar(ui, self));
         Panel::left("scene panel")
             .resizable(true)
             .default_size(340.0)

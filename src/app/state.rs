@@ -1,11 +1,12 @@
 //! The document the window edits: the scene, its revision, the pendant's pose, the selection
-//! and the last plan. Every edit goes through [`Model::edit`] so the revision, the dirty flag
-//! and the collision world stay in step.
+//! and the last plan. Every edit goes through [`Model::edit`] so the revision, the dirty flag,
+//! the collision world and the undo history stay in step.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use crate::collision::{Ball, CheckReport, CollisionWorld};
+use super::history::{History, Step};
+use crate::collision::{Ball, CheckReport, CollisionWorld, balls};
 use crate::plan::{EventLog, SearchResult};
 use crate::robot::Robot;
 use crate::scene::{Goal, Planned, Scene};
@@ -22,7 +23,7 @@ pub struct Model {
     /// Bumped by every edit; a plan records the revision it was made for.
     pub revision: u64,
     saved_revision: u64,
-    /// Bumped when the scene is replaced wholesale (open, recover), so editors resync.
+    /// Bumped when the scene is replaced wholesale (open, recover, undo), so editors resync.
     pub generation: u64,
     /// The file the scene came from and is saved to.
     pub path: Option<PathBuf>,
@@ -30,6 +31,7 @@ pub struct Model {
     pub q: Vec<f64>,
     pub selected: Option<usize>,
     pub plan: Option<PlanView>,
+    pub history: History,
 }
 
 impl Model {
@@ -44,17 +46,76 @@ impl Model {
             path,
             selected: None,
             plan: None,
+            history: History::default(),
         }
     }
 
-    /// Applies an edit to the scene and records it.
+    /// Applies an edit to the scene and records it; an edit that changes nothing is no step.
     pub fn edit(&mut self, change: impl FnOnce(&mut Scene)) {
+        let before = self.scene.clone();
         change(&mut self.scene);
+        if self.scene == before {
+            return;
+        }
+        let selected = self.selected;
+        self.history.record(|| Step {
+            scene: before,
+            selected,
+        });
+        self.changed();
+    }
+
+    fn changed(&mut self) {
         self.revision += 1;
         self.world = self.scene.collision_world();
     }
 
-    /// Replaces the whole scene (open, recover); the plan and selection go with the old one.
+    /// Takes back the last edit (a drag or a typed value as a whole); false when there is none.
+    pub fn undo(&mut self) -> bool {
+        let now = self.step();
+        match self.history.undo(now) {
+            Some(step) => self.restore(step),
+            None => false,
+        }
+    }
+
+    /// Redoes the last undone edit; false when there is none.
+    pub fn redo(&mut self) -> bool {
+        let now = self.step();
+        match self.history.redo(now) {
+            Some(step) => self.restore(step),
+            None => false,
+        }
+    }
+
+    fn step(&self) -> Step {
+        Step {
+            scene: self.scene.clone(),
+            selected: self.selected,
+        }
+    }
+
+    fn restore(&mut self, step: Step) -> bool {
+        self.scene = step.scene;
+        self.selected = step.selected;
+        self.q = clamp_to_limits(&self.scene.robot, std::mem::take(&mut self.q));
+        // The robot editor's cells show the robot as it was typed: refill them.
+        self.generation += 1;
+        self.changed();
+        true
+    }
+
+    /// Removes the selected obstacle (the Delete key); false when none is selected.
+    pub fn remove_selected(&mut self) -> bool {
+        let Some(k) = self.selected else {
+            return false;
+        };
+        self.remove_obstacle(k);
+        true
+    }
+
+    /// Replaces the whole scene (open, recover); the plan, selection and undo history go with
+    /// the old one.
     pub fn replace(&mut self, scene: Scene, path: Option<PathBuf>, dirty: bool) {
         *self = Self {
             generation: self.generation + 1,
@@ -124,14 +185,10 @@ impl Model {
         Ok(())
     }
 
-    /// Adds an obstacle in front of the arm and selects it.
+    /// Adds an obstacle in free space in front of the arm and selects it.
     pub fn add_obstacle(&mut self) {
-        self.edit(|scene| {
-            scene.obstacles.push(Ball {
-                center: [0.5, 0.0, 0.6],
-                radius: 0.08,
-            })
-        });
+        let ball = free_ball(&self.scene, &self.q);
+        self.edit(|scene| scene.obstacles.push(ball));
         self.selected = Some(self.scene.obstacles.len() - 1);
     }
 
@@ -168,6 +225,56 @@ impl Model {
     }
 }
 
+/// Radius of a new obstacle, metres.
+const NEW_BALL_RADIUS: f64 = 0.08;
+/// How far a new obstacle keeps from the arm and from the other obstacles, metres.
+const NEW_BALL_GAP: f64 = 0.05;
+
+/// A ball in front of the arm (along the base's x axis) that touches neither the arm at the
+/// start, the pendant's pose or a joint goal, nor another obstacle; the nearest such place to
+/// the front, or the front itself when everything near is taken.
+fn free_ball(scene: &Scene, pendant: &[f64]) -> Ball {
+    let mut poses = vec![scene.start.as_slice(), pendant];
+    if let Some(Goal::Joints(q)) = &scene.goal {
+        poses.push(q);
+    }
+    let base = scene.robot.base;
+    let ball_at = |[x, y, z]: [f64; 3]| {
+        let c = base * nalgebra::Point3::new(x, y, z);
+        Ball {
+            center: [c.x, c.y, c.z].map(|v| (v * 1e3).round() / 1e3),
+            radius: NEW_BALL_RADIUS,
+        }
+    };
+    let free = |ball: &Ball| {
+        let apart = scene.obstacles.iter().all(|o| {
+            let d = nalgebra::distance(&o.center.into(), &ball.center.into());
+            d > o.radius + ball.radius + NEW_BALL_GAP
+        });
+        let world = CollisionWorld::new(scene.robot.clone(), balls(&[*ball]), &[], 0.0);
+        apart
+            && poses.iter().all(|q| {
+                world
+                    .check(q)
+                    .min_distance()
+                    .is_none_or(|d| d > NEW_BALL_GAP)
+            })
+    };
+    let mut places = Vec::new();
+    for forward in [0.55, 0.7, 0.4, 0.85] {
+        for up in [0.0, 0.25, -0.25, 0.45] {
+            for side in [0.0, 0.25, -0.25, 0.5, -0.5] {
+                places.push([forward, side, up]);
+            }
+        }
+    }
+    places
+        .iter()
+        .map(|&p| ball_at(p))
+        .find(free)
+        .unwrap_or_else(|| ball_at(places[0]))
+}
+
 fn clamp_to_limits(robot: &Robot, mut q: Vec<f64>) -> Vec<f64> {
     q.resize(robot.dof(), 0.0);
     for (v, link) in q.iter_mut().zip(&robot.links) {
@@ -179,6 +286,8 @@ fn clamp_to_limits(robot: &Robot, mut q: Vec<f64>) -> Vec<f64> {
 /// A finished planning run, with everything the window draws from it computed once (on the
 /// worker thread).
 pub struct PlanView {
+    /// Which request this answers, counted from 1 in the session.
+    pub number: u64,
     /// The scene revision the plan was made for, and that scene (exports describe it, not
     /// later edits).
     pub revision: u64,
@@ -198,7 +307,7 @@ pub struct PlanView {
 
 impl PlanView {
     /// Plans `scene` (blocking) and derives what the window needs.
-    pub fn compute(planned_scene: Scene, revision: u64, live: bool) -> Self {
+    pub fn compute(planned_scene: Scene, number: u64, revision: u64, live: bool) -> Self {
         let scene = &planned_scene;
         let began = Instant::now();
         let result = scene.plan();
@@ -222,6 +331,7 @@ impl PlanView {
             None => Vec::new(),
         };
         Self {
+            number,
             revision,
             scene: planned_scene,
             outcome,

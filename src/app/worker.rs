@@ -14,6 +14,8 @@ use crate::scene::Scene;
 
 pub struct Job {
     pub scene: Scene,
+    /// The request's number (see `PlanView::number`).
+    pub number: u64,
     pub revision: u64,
     pub live: bool,
 }
@@ -104,7 +106,7 @@ impl Worker {
         let spawned = std::thread::Builder::new()
             .name("armviz planner".into())
             .spawn(move || {
-                let view = PlanView::compute(job.scene, job.revision, job.live);
+                let view = PlanView::compute(job.scene, job.number, job.revision, job.live);
                 // The window may have closed meanwhile; then nobody wants the result.
                 if tx.send((id, view)).is_ok() {
                     ctx.request_repaint();

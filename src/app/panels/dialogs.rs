@@ -1,8 +1,9 @@
-//! The modal dialogs: recovering an autosave at start, and unsaved changes on quit.
+//! The modal dialogs: recovering an autosave at start, and unsaved changes on quit, open and
+//! new.
 
-use egui::{Id, Modal, ViewportCommand};
+use egui::{Id, Modal};
 
-use crate::app::{ArmvizApp, files};
+use crate::app::{ArmvizApp, Discard, files};
 
 pub fn show(ctx: &egui::Context, app: &mut ArmvizApp) {
     if let Some(path) = app.recover.clone() {
@@ -31,28 +32,56 @@ pub fn show(ctx: &egui::Context, app: &mut ArmvizApp) {
             });
         });
     }
-    if app.confirm_quit {
-        Modal::new(Id::unique("confirm quit")).show(ctx, |ui| {
-            ui.heading("Unsaved changes");
-            ui.label("The scene has changes that are not saved.");
-            ui.horizontal(|ui| {
-                if ui.button("Save and quit").clicked() {
-                    app.confirm_quit = false;
-                    if super::files::save(app) {
-                        app.quit_confirmed = true;
-                        ctx.send_viewport_cmd(ViewportCommand::Close);
-                    }
-                }
-                if ui.button("Quit without saving").clicked() {
-                    app.confirm_quit = false;
-                    app.quit_confirmed = true;
-                    app.drop_autosave();
-                    ctx.send_viewport_cmd(ViewportCommand::Close);
-                }
-                if ui.button("Cancel").clicked() {
-                    app.confirm_quit = false;
-                }
-            });
-        });
+    if let Some(discard) = app.confirm.clone() {
+        unsaved_changes(ctx, app, discard);
     }
+}
+
+/// Asks what to do with unsaved changes before quitting, opening another file or starting
+/// over; Cancel keeps them and the scene as it is.
+fn unsaved_changes(ctx: &egui::Context, app: &mut ArmvizApp, discard: Discard) {
+    let (verb, what) = match &discard {
+        Discard::Quit => ("quit", "Quitting".to_string()),
+        Discard::Open(path) => ("open", format!("Opening {}", path.display())),
+        Discard::New => ("start over", "Starting over".to_string()),
+    };
+    // Saved where the scene came from; for Open, the path field names the file to open.
+    let target = app.model.path.clone().or_else(|| {
+        (!matches!(discard, Discard::Open(_)))
+            .then(|| super::files::scene_path(app).ok())
+            .flatten()
+    });
+    Modal::new(Id::unique("unsaved changes")).show(ctx, |ui| {
+        ui.heading("Unsaved changes");
+        ui.label(format!(
+            "The scene has changes that are not saved. {what} drops them."
+        ));
+        ui.horizontal(|ui| {
+            let save = ui
+                .add_enabled(
+                    target.is_some(),
+                    egui::Button::new(format!("Save and {verb}")),
+                )
+                .on_disabled_hover_text("the scene has no file yet: Cancel, then Save");
+            if save.clicked()
+                && let Some(path) = &target
+            {
+                app.confirm = None;
+                if super::files::save_to(app, path) {
+                    app.discard(discard.clone(), ctx);
+                }
+            }
+            if ui.button(format!("Discard changes and {verb}")).clicked() {
+                app.confirm = None;
+                app.discard(discard.clone(), ctx);
+            }
+            if ui
+                .button("Cancel")
+                .accessible_name("Cancel, keep the changes")
+                .clicked()
+            {
+                app.confirm = None;
+            }
+        });
+    });
 }

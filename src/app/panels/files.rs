@@ -1,14 +1,16 @@
-//! The file bar: one path field with Open / Save and the exports, and the status line.
+//! The file bar: one path field with New / Open / Save, undo and redo, and the exports.
 //! Exports go next to the scene path with their own extension (seed.toml → seed.csv).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use egui::{RichText, TextEdit, Ui};
 
-use super::{ERROR_COLOR, WARN_COLOR};
 use crate::app::state::PlanView;
-use crate::app::{ArmvizApp, files, viewport};
-use crate::scene::{Planned, plan_json};
+use crate::app::{ArmvizApp, Discard, files, viewport};
+use crate::scene::{Planned, builtin_scene, plan_json};
+
+/// The built-in scene New starts from.
+const NEW_SCENE: &str = "seed";
 
 pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::RenderState>) {
     ui.horizontal(|ui| {
@@ -17,11 +19,46 @@ pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::Re
         let label = ui.label("Path");
         ui.add(TextEdit::singleline(&mut app.path_text).desired_width(260.0))
             .labelled_by(label.id);
-        if ui.button("Open").clicked() {
-            open(app);
+        if ui
+            .button("New")
+            .on_hover_text("start over on the built-in scene")
+            .clicked()
+        {
+            app.unless_unsaved(Discard::New, ui.ctx());
         }
-        if ui.button("Save").clicked() {
+        if ui
+            .button("Open")
+            .on_hover_text("open the file in the path field (Ctrl+O)")
+            .clicked()
+        {
+            open(app, ui.ctx());
+        }
+        if ui
+            .button("Save")
+            .on_hover_text("save to the path field (Ctrl+S)")
+            .clicked()
+        {
             save(app);
+        }
+        ui.separator();
+        let history = &app.model.history;
+        let (can_undo, can_redo) = (history.can_undo(), history.can_redo());
+        let steps = history.undo_depth();
+        if ui
+            .add_enabled(can_undo, egui::Button::new("Undo"))
+            .on_hover_text(format!(
+                "take back the last edit (Ctrl+Z); {steps} step(s) to go back"
+            ))
+            .clicked()
+        {
+            app.undo();
+        }
+        if ui
+            .add_enabled(can_redo, egui::Button::new("Redo"))
+            .on_hover_text("redo the edit taken back (Ctrl+Shift+Z)")
+            .clicked()
+        {
+            app.redo();
         }
         ui.separator();
         ui.label("Export");
@@ -49,22 +86,10 @@ pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::Re
         {
             save_png(app, render_state);
         }
-        ui.separator();
-        if app.model.is_dirty() {
-            ui.colored_label(WARN_COLOR, "unsaved");
-        }
-        if let Some(status) = &app.status {
-            let text = RichText::new(&status.text);
-            if status.error {
-                ui.colored_label(ERROR_COLOR, text);
-            } else {
-                ui.label(text);
-            }
-        }
     });
 }
 
-fn scene_path(app: &ArmvizApp) -> Result<PathBuf, String> {
+pub fn scene_path(app: &ArmvizApp) -> Result<PathBuf, String> {
     let text = app.path_text.trim();
     if text.is_empty() {
         return Err("type a file path first".into());
@@ -90,23 +115,46 @@ fn report(app: &mut ArmvizApp, result: Result<String, String>) -> bool {
     }
 }
 
-pub fn open(app: &mut ArmvizApp) -> bool {
-    let result = scene_path(app).and_then(|path| {
-        let scene = files::open_scene(&path)?;
+/// Opens the file in the path field, asking first when there are unsaved changes.
+pub fn open(app: &mut ArmvizApp, ctx: &egui::Context) {
+    match scene_path(app) {
+        Ok(path) => app.unless_unsaved(Discard::Open(path), ctx),
+        Err(e) => app.error(e),
+    }
+}
+
+/// Opens `path` (a file, or a built-in scene's name), dropping the scene shown.
+pub fn open_now(app: &mut ArmvizApp, path: &Path) {
+    let result = files::open_scene(path).map(|scene| {
         let name = scene.name.clone();
-        app.replace_scene(scene, path.exists().then_some(path.clone()), false);
-        Ok(format!("opened {} (scene `{name}`)", path.display()))
+        app.replace_scene(scene, path.exists().then(|| path.to_path_buf()), false);
+        format!("opened {} (scene `{name}`)", path.display())
     });
-    report(app, result)
+    report(app, result);
+}
+
+/// Starts over on the built-in scene, dropping the scene shown.
+pub fn new_now(app: &mut ArmvizApp) {
+    let scene = builtin_scene(NEW_SCENE).expect("the new scene is built in");
+    app.path_text = format!("{}.toml", scene.name);
+    app.replace_scene(scene, None, false);
+    app.info(format!("new scene from the built-in `{NEW_SCENE}`"));
 }
 
 /// Saves to the path field; true on success.
 pub fn save(app: &mut ArmvizApp) -> bool {
-    let result = scene_path(app).and_then(|path| {
-        files::save_scene(&app.model.scene, &path)?;
-        app.model.mark_saved(path.clone());
+    match scene_path(app) {
+        Ok(path) => save_to(app, &path),
+        Err(e) => report(app, Err(e)),
+    }
+}
+
+/// Saves to `path`, which becomes the scene's file; true on success.
+pub fn save_to(app: &mut ArmvizApp, path: &Path) -> bool {
+    let result = files::save_scene(&app.model.scene, path).map(|()| {
+        app.model.mark_saved(path.to_path_buf());
         app.drop_autosave();
-        Ok(format!("saved {}", path.display()))
+        format!("saved {}", path.display())
     });
     report(app, result)
 }

@@ -3,10 +3,12 @@
 
 use egui::{DragValue, Grid, RichText, Slider, Ui};
 
-use super::{ERROR_COLOR, OK_COLOR, fmt_num, named_button};
+use super::{fixed_line, fmt_fixed, fmt_num, named_button};
 use crate::app::jog::{Direction, JogFrame, reach, rpy_deg, stepped_pose};
 use crate::app::replay::{Mode, Replay};
 use crate::app::state::Model;
+use crate::app::status::{Message, Tone};
+use crate::collision::PairDistance;
 use crate::scene::Goal;
 
 pub struct Pendant {
@@ -14,8 +16,9 @@ pub struct Pendant {
     pub linear_mm: f64,
     pub angular_deg: f64,
     pub frame: JogFrame,
-    /// The last Cartesian step's refusal.
-    refusal: Option<String>,
+    /// What the last pendant action has to say: a Cartesian step refused, or what setting
+    /// the start or goal changed.
+    note: Option<Message>,
 }
 
 impl Default for Pendant {
@@ -25,7 +28,7 @@ impl Default for Pendant {
             linear_mm: 10.0,
             angular_deg: 5.0,
             frame: JogFrame::World,
-            refusal: None,
+            note: None,
         }
     }
 }
@@ -44,7 +47,7 @@ impl Pendant {
                 let slider = Slider::new(&mut deg, lo.to_degrees()..=hi.to_degrees())
                     .text(format!("q{}", j + 1))
                     .suffix("°")
-                    .fixed_decimals(1)
+                    .custom_formatter(|v, _| fmt_fixed(v, 1))
                     // Clamping rounds to the shown decimals: only edits may move the arm.
                     .clamping(egui::SliderClamping::Edits);
                 if ui.add(slider).changed() {
@@ -60,7 +63,7 @@ impl Pendant {
             q[j] = v;
             model.set_q(q);
             replay.mode = Mode::Pose;
-            self.refusal = None;
+            self.note = None;
         }
         ui.horizontal(|ui| {
             let label = ui.label("Joint step");
@@ -114,52 +117,60 @@ impl Pendant {
             self.step(model, dir);
             replay.mode = Mode::Pose;
         }
-        if let Some(text) = &self.refusal {
-            ui.colored_label(ERROR_COLOR, text);
-        }
 
         ui.separator();
         let tool = model.scene.robot.tool_pose(&model.q);
         let p = tool.translation.vector * 1e3;
         let rpy = rpy_deg(&tool);
-        // `+ 0.0` shows -0.0 as 0.0.
         let row = |name: &str, v: [f64; 3], unit: &str| {
-            let [a, b, c] = v.map(|x| x + 0.0);
-            RichText::new(format!("{name} {a:7.1} {b:7.1} {c:7.1} {unit}")).monospace()
+            let [a, b, c] = v.map(|x| fmt_fixed(x, 1));
+            RichText::new(format!("{name} {a:>7} {b:>7} {c:>7} {unit}")).monospace()
         };
         ui.label("Pendant tool pose (world)");
         ui.label(row("XYZ", [p.x, p.y, p.z], "mm"));
         ui.label(row("RPY", rpy, "°"));
         ui.horizontal(|ui| {
+            if ui
+                .button("Home")
+                .on_hover_text("back to the scene's start pose")
+                .clicked()
+            {
+                model.set_q(model.scene.start.clone());
+                replay.mode = Mode::Pose;
+                self.note = None;
+            }
             if ui.button("Set as start").clicked() {
-                let q = model.q.clone();
-                model.edit(|s| s.start = q);
+                self.note = set_start(model);
             }
             if ui.button("Set as goal").clicked() {
-                let q = model.q.clone();
-                model.edit(|s| s.goal = Some(Goal::Joints(q)));
+                self.note = set_goal(model);
             }
         });
-
+        // Fixed lines: what the pendant says never moves its buttons.
+        let width = ui.available_width();
+        fixed_line(ui, width, self.note.as_ref());
         let report = model.check();
-        if report.collides() {
-            let pairs: Vec<String> = report
-                .colliding
-                .iter()
-                .map(|c| format!("cylinder {} – obstacle #{}", c.cylinder, c.obstacle))
-                .collect();
-            ui.colored_label(ERROR_COLOR, format!("colliding: {}", pairs.join(", ")));
+        let state = if report.collides() {
+            Message::new(
+                format!("colliding: {}", pairs(&report.colliding)),
+                Tone::Bad,
+            )
         } else {
-            ui.colored_label(OK_COLOR, "collision-free");
-        }
-        if let Some(c) = report.closest {
-            ui.label(format!(
-                "closest: cylinder {} – obstacle #{}: {} mm",
-                c.cylinder,
-                c.obstacle,
-                fmt_num(c.distance * 1e3, 1)
-            ));
-        }
+            Message::new("collision-free", Tone::Good)
+        };
+        fixed_line(ui, width, Some(&state));
+        let closest = report.closest.map(|c| {
+            Message::new(
+                format!(
+                    "closest: cylinder {} – obstacle #{}: {} mm",
+                    c.cylinder,
+                    c.obstacle,
+                    fmt_num(c.distance * 1e3, 1)
+                ),
+                Tone::Plain,
+            )
+        });
+        fixed_line(ui, width, closest.as_ref());
     }
 
     fn step(&mut self, model: &mut Model, dir: Direction) {
@@ -175,9 +186,72 @@ impl Pendant {
         match reach(robot, &model.q, &target) {
             Ok(q) => {
                 model.q = q;
-                self.refusal = None;
+                self.note = None;
             }
-            Err(why) => self.refusal = Some(format!("{}: {why}", dir.label())),
+            Err(why) => {
+                self.note = Some(Message::new(format!("{}: {why}", dir.label()), Tone::Bad));
+            }
         }
     }
+}
+
+/// Colliding pairs as the pendant names them.
+fn pairs(colliding: &[PairDistance]) -> String {
+    let named: Vec<String> = colliding
+        .iter()
+        .map(|c| format!("cylinder {} – obstacle #{}", c.cylinder, c.obstacle))
+        .collect();
+    named.join(", ")
+}
+
+/// Makes the pendant's pose the start; says so when the start now collides.
+fn set_start(model: &mut Model) -> Option<Message> {
+    let q = model.q.clone();
+    model.edit(|s| s.start = q);
+    let report = model.check();
+    report.collides().then(|| {
+        Message::new(
+            format!(
+                "start set, but it collides ({}): plans fail until it is moved",
+                pairs(&report.colliding)
+            ),
+            Tone::Warn,
+        )
+    })
+}
+
+/// Makes the pendant's pose the goal. Says so when the goal collides, and when a target
+/// sphere stops being the target: it is an obstacle again, which the start may now hit.
+fn set_goal(model: &mut Model) -> Option<Message> {
+    let former_target = match model.scene.goal {
+        Some(Goal::Target(k)) => Some(k),
+        _ => None,
+    };
+    let q = model.q.clone();
+    model.edit(|s| s.goal = Some(Goal::Joints(q)));
+    let mut said = Vec::new();
+    let mut start_hits = false;
+    let goal = model.check();
+    if goal.collides() {
+        said.push(format!(
+            "goal set, but it collides ({})",
+            pairs(&goal.colliding)
+        ));
+    }
+    if let Some(k) = former_target {
+        let start = model.world.check(&model.scene.start);
+        let hits = start.colliding.iter().any(|c| c.obstacle == k);
+        start_hits |= hits;
+        said.push(if hits {
+            format!("obstacle #{k}, the former target, is an obstacle now and the start collides with it")
+        } else {
+            format!("obstacle #{k}, the former target, is an obstacle now")
+        });
+    }
+    let tone = if goal.collides() || start_hits {
+        Tone::Bad
+    } else {
+        Tone::Warn
+    };
+    (!said.is_empty()).then(|| Message::new(said.join("; "), tone))
 }

@@ -4,9 +4,27 @@ use std::time::Duration;
 
 use egui::{Grid, Ui};
 
-use super::{ERROR_COLOR, OK_COLOR, WARN_COLOR, choice_row, drag_row};
+use super::{Setting, choice_row, drag_row, fixed_line, fmt_num};
 use crate::app::state::Model;
+use crate::app::status::{Message, Tone, over_budget, plan_name};
 use crate::plan::{Algorithm, MAX_ITERATIONS, path_length};
+
+const ALGORITHM_HINT: &str = "The planner. rrt: the seed's RRT, a fixed step steered \
+    toward the goal by Kp. rrt-connect: two trees, from the start and the goal, grown toward \
+    each other with long proven edges. rrt-star: keeps rewiring toward a shorter path until \
+    the iteration budget is spent.";
+const STEP_HINT: &str = "rrt only: how far each extension moves in joint space; the goal \
+    tolerance is ten steps (times a factor per joint). rrt-connect and rrt-star use Range.";
+const KP_HINT: &str = "rrt only: how strongly each extension is pulled toward the goal \
+    (0: a plain random tree). rrt-connect and rrt-star sample the goal instead.";
+const ITERATIONS_HINT: &str = "All planners: the search budget. rrt and rrt-connect give up \
+    after this many iterations; rrt-star stops improving its path.";
+const CLEARANCE_HINT: &str = "All planners: how far every link keeps from every obstacle; \
+    each edge and the smoothed trajectory are proven to keep it.";
+const SEED_HINT: &str = "All planners: the random sequence. The same seed plans the same \
+    path again.";
+const RANGE_HINT: &str = "rrt-connect and rrt-star: the longest extension in joint space \
+    (edges are proven, so it can be long). rrt uses Step.";
 
 pub enum Action {
     Plan,
@@ -16,7 +34,7 @@ pub enum Action {
 /// Replanning while an obstacle is dragged.
 pub struct Live {
     pub enabled: bool,
-    /// The last live plan's wall time, ms.
+    /// The last live plan's wall time, ms: it decides whether a drag step replans.
     pub last_ms: Option<f64>,
 }
 
@@ -31,27 +49,28 @@ pub fn show(
 ) -> Option<Action> {
     let mut action = None;
     let p = model.scene.planner.clone();
+    // Step and Kp steer the seed's RRT only; the range bounds the others' extensions.
+    let rrt = p.algorithm == Algorithm::Rrt;
     Grid::new("planner").num_columns(2).show(ui, |ui| {
-        if let Some(algorithm) = choice_row(
-            ui,
-            "Algorithm",
-            p.algorithm,
-            &Algorithm::ALL,
-            Algorithm::name,
-        ) {
+        let setting = Setting::new("Algorithm", ALGORITHM_HINT);
+        if let Some(algorithm) =
+            choice_row(ui, setting, p.algorithm, &Algorithm::ALL, Algorithm::name)
+        {
             model.edit(|s| s.planner.algorithm = algorithm);
         }
-        if let Some(v) = drag_row(ui, "Step (°)", p.step.to_degrees(), 0.01..=20.0, |d| {
+        let setting = Setting::new("Step (°)", STEP_HINT).applies(rrt);
+        if let Some(v) = drag_row(ui, setting, p.step.to_degrees(), 0.01..=20.0, |d| {
             d.speed(0.01).max_decimals(3)
         }) {
             model.edit(|s| s.planner.step = v.to_radians());
         }
-        if let Some(v) = drag_row(ui, "Kp", p.kp, 0.0..=20.0, |d| d.speed(0.01)) {
+        let setting = Setting::new("Kp", KP_HINT).applies(rrt);
+        if let Some(v) = drag_row(ui, setting, p.kp, 0.0..=20.0, |d| d.speed(0.01)) {
             model.edit(|s| s.planner.kp = v);
         }
         if let Some(v) = drag_row(
             ui,
-            "Max iterations",
+            Setting::new("Max iterations", ITERATIONS_HINT),
             p.max_iterations as f64,
             1.0..=MAX_ITERATIONS as f64,
             |d| d.speed(50.0).max_decimals(0),
@@ -59,17 +78,20 @@ pub fn show(
             model.edit(|s| s.planner.max_iterations = v as u64);
         }
         let clearance = model.scene.clearance;
-        if let Some(v) = drag_row(ui, "Clearance (mm)", clearance * 1e3, 0.0..=200.0, |d| {
+        let setting = Setting::new("Clearance (mm)", CLEARANCE_HINT);
+        if let Some(v) = drag_row(ui, setting, clearance * 1e3, 0.0..=200.0, |d| {
             d.speed(0.1).max_decimals(2)
         }) {
             model.edit(|s| s.clearance = v * 1e-3);
         }
-        if let Some(v) = drag_row(ui, "Seed", p.seed as f64, 0.0..=1e15, |d| {
+        let setting = Setting::new("Seed", SEED_HINT);
+        if let Some(v) = drag_row(ui, setting, p.seed as f64, 0.0..=1e15, |d| {
             d.speed(1.0).max_decimals(0)
         }) {
             model.edit(|s| s.planner.seed = v as u64);
         }
-        if let Some(v) = drag_row(ui, "Range (°)", p.range.to_degrees(), 0.5..=180.0, |d| {
+        let setting = Setting::new("Range (°)", RANGE_HINT).applies(!rrt);
+        if let Some(v) = drag_row(ui, setting, p.range.to_degrees(), 0.5..=180.0, |d| {
             d.speed(0.5).max_decimals(1)
         }) {
             model.edit(|s| s.planner.range = v.to_radians());
@@ -100,43 +122,55 @@ pub fn show(
         .on_hover_text(format!(
             "replans on every drag step while a plan takes under {LIVE_BUDGET_MS} ms"
         ));
-    if live.enabled
-        && let Some(ms) = live.last_ms
-    {
-        let (color, note) = if ms <= LIVE_BUDGET_MS {
-            (OK_COLOR, "")
-        } else {
-            (WARN_COLOR, ": over budget, replans on release")
-        };
-        ui.colored_label(color, format!("last live replan {ms:.0} ms{note}"));
-    }
-
-    if let Some(view) = &model.plan {
-        match &view.outcome {
-            Ok(planned) => {
-                let s = &planned.search.stats;
-                ui.colored_label(
-                    OK_COLOR,
-                    format!(
-                        "path found: {} iterations, {} nodes, {} waypoints, {:.2} rad",
-                        s.iterations,
-                        s.nodes,
-                        planned.smoothed.waypoints.len(),
-                        path_length(&planned.shortened)
-                    ),
-                );
-                ui.label(format!(
-                    "took {:.0} ms (search {:.0} ms, smoothing {:.0} ms)",
-                    view.elapsed_ms, planned.plan_ms, planned.smooth_ms
-                ));
-            }
-            Err(message) => {
-                ui.colored_label(ERROR_COLOR, format!("no plan: {message}"));
-            }
-        }
-        if model.plan_outdated() {
-            ui.colored_label(WARN_COLOR, "outdated: the scene was edited after planning");
-        }
+    // Always three lines, so what follows stays where it is whatever the plan says.
+    let width = ui.available_width();
+    for line in result_lines(model) {
+        fixed_line(ui, width, line.as_ref());
     }
     action
+}
+
+/// The shown plan's outcome, its timing, and whether it is outdated.
+fn result_lines(model: &Model) -> [Option<Message>; 3] {
+    let Some(view) = &model.plan else {
+        return [
+            Some(Message::new("not planned yet", Tone::Plain)),
+            None,
+            None,
+        ];
+    };
+    let name = plan_name(view.number, view.live);
+    let (outcome, timing) = match &view.outcome {
+        Ok(planned) => {
+            let s = &planned.search.stats;
+            let found = format!(
+                "{name}: path found: {} iterations, {} nodes, {} waypoints, {} rad",
+                s.iterations,
+                s.nodes,
+                planned.smoothed.waypoints.len(),
+                fmt_num(path_length(&planned.shortened), 2)
+            );
+            let took = format!(
+                "took {:.0} ms (search {:.0} ms, smoothing {:.0} ms)",
+                view.elapsed_ms, planned.plan_ms, planned.smooth_ms
+            );
+            (Message::new(found, Tone::Good), took)
+        }
+        Err(message) => (
+            Message::new(format!("{name}: no plan: {message}"), Tone::Bad),
+            format!("took {:.0} ms", view.elapsed_ms),
+        ),
+    };
+    let timing = if over_budget(view) {
+        Message::new(
+            format!("{timing}: over the live budget of {LIVE_BUDGET_MS} ms, replans on release"),
+            Tone::Warn,
+        )
+    } else {
+        Message::new(timing, Tone::Plain)
+    };
+    let outdated = model
+        .plan_outdated()
+        .then(|| Message::new("outdated: the scene was edited after planning", Tone::Warn));
+    [Some(outcome), Some(timing), outdated]
 }

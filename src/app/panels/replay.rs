@@ -2,7 +2,7 @@
 
 use egui::{DragValue, RichText, Slider, Ui};
 
-use super::{fmt_num, named_button};
+use super::{fmt_fixed, fmt_num, named_button};
 use crate::app::replay::{Mode, Replay};
 use crate::app::state::PlanView;
 use crate::plan::Outcome;
@@ -27,20 +27,60 @@ pub fn show(ui: &mut Ui, replay: &mut Replay, plan: Option<&PlanView>) {
     }
 }
 
+/// Why `plan` has no tree to replay, if it has none.
+fn no_tree(plan: &PlanView) -> Option<&'static str> {
+    match plan.log() {
+        None => Some("The planner did not search (see the Planner section)."),
+        Some(log) if log.iterations() == 0 => Some("The search ended before its first iteration."),
+        Some(_) => None,
+    }
+}
+
+const NO_TRAJECTORY: &str = "No trajectory: planning failed.";
+
+/// What the 3D view shows, in the replay panel's words, so the two always agree.
+pub fn caption(replay: &Replay, plan: Option<&PlanView>) -> String {
+    let pose = "pendant pose".to_string();
+    let Some(plan) = plan else {
+        return pose;
+    };
+    match replay.mode {
+        Mode::Pose => pose,
+        Mode::Tree => match (no_tree(plan), plan.log()) {
+            (None, Some(log)) => {
+                let iterations = log.iterations();
+                let shown = replay.iteration.min(iterations - 1) + 1;
+                format!("tree growth · iteration {shown} / {iterations}")
+            }
+            (why, _) => format!("{} Showing the {pose}.", why.unwrap_or_default()),
+        },
+        Mode::Trajectory => match plan.duration() {
+            Some(duration) => format!(
+                "trajectory · t = {} / {} s",
+                fmt_fixed(replay.t.min(duration), 2),
+                fmt_fixed(duration, 2)
+            ),
+            None => format!("{NO_TRAJECTORY} Showing the {pose}."),
+        },
+    }
+}
+
 fn tree(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
+    if let Some(why) = no_tree(plan) {
+        ui.label(why);
+        return;
+    }
     let Some(log) = plan.log() else {
-        ui.label("The planner did not search (see the Planner section).");
         return;
     };
     let iterations = log.iterations();
-    if iterations == 0 {
-        ui.label("The search ended before its first iteration.");
-        return;
-    }
     let last = iterations - 1;
     replay.iteration = replay.iteration.min(last);
-    let slider = Slider::new(&mut replay.iteration, 0..=last).text("Iteration");
+    // Counted from 1, as the planner counts its iterations.
+    let mut shown = replay.iteration + 1;
+    let slider = Slider::new(&mut shown, 1..=iterations).text("Iteration");
     if ui.add(slider).changed() {
+        replay.iteration = shown - 1;
         replay.tree_playing = false;
         replay.then_trajectory = false;
     }
@@ -116,7 +156,7 @@ pub fn rgba(c: Rgba) -> egui::Color32 {
 
 fn trajectory(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
     let Some(duration) = plan.duration() else {
-        ui.label("No trajectory: planning failed.");
+        ui.label(NO_TRAJECTORY);
         return;
     };
     replay.t = replay.t.clamp(0.0, duration);

@@ -12,9 +12,12 @@ use super::{ArmvizApp, Startup};
 use crate::scene::{Goal, Scene, builtin_scene};
 use scratch::scratch;
 
+mod honesty;
 mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
 mod scratch;
+mod status;
+mod work;
 
 fn seed() -> Scene {
     builtin_scene("seed").expect("the seed scene is built in")
@@ -22,8 +25,14 @@ fn seed() -> Scene {
 
 /// The app on `scene` with autosave off, so no test reads or writes the user's state folder.
 fn harness(scene: Scene) -> Harness<'static, ArmvizApp> {
+    harness_stepping(scene, 1.0 / 4.0)
+}
+
+/// [`harness`] whose frames are `step_dt` seconds apart.
+fn harness_stepping(scene: Scene, step_dt: f32) -> Harness<'static, ArmvizApp> {
     Harness::builder()
         .with_size([1280.0, 800.0])
+        .with_step_dt(step_dt)
         .wgpu()
         .build_eframe(move |cc| {
             let startup = Startup {
@@ -80,15 +89,16 @@ fn plan_grows_a_tree_that_the_replay_slider_spans() {
     let slider = h
         .get_by_role_and_label(Role::Slider, "Iteration")
         .accesskit_node();
-    assert_eq!(slider.min_numeric_value(), Some(0.0));
-    assert_eq!(slider.max_numeric_value(), Some((iterations - 1) as f64));
+    // Counted from 1, as the planner's statistics count them.
+    assert_eq!(slider.min_numeric_value(), Some(1.0));
+    assert_eq!(slider.max_numeric_value(), Some(iterations as f64));
 
     // An edit after planning marks the plan outdated instead of changing it.
     h.get_by_label("Add obstacle").click();
     h.run();
     assert!(h.state().model.plan_outdated());
     assert!(
-        h.query_by_label_contains("outdated: the scene was edited")
+        h.query_by_label_contains("outdated: the scene was edited after planning")
             .is_some()
     );
     assert_eq!(
@@ -226,7 +236,7 @@ fn open_save_open_round_trips_a_scene() {
     assert!(
         !h.state().model.is_dirty(),
         "{:?}",
-        h.state().status.as_ref().map(|s| &s.text)
+        h.state().notice.as_ref().map(|s| &s.text)
     );
     // The file stands alone: the library (and so `armviz plan`) loads the same scene.
     assert_eq!(Scene::load(&path).expect("the saved file loads"), edited);
@@ -235,6 +245,8 @@ fn open_save_open_round_trips_a_scene() {
     h.run();
     assert_ne!(h.state().model.scene, edited);
     h.get_by_label("Open").click();
+    h.run();
+    h.get_by_label("Discard changes and open").click();
     h.run();
     assert_eq!(h.state().model.scene, edited);
     assert_eq!(h.state().model.path.as_deref(), Some(path.as_path()));
@@ -253,7 +265,7 @@ fn window_snapshot() {
     h.remove_cursor();
     h.run();
     // Timings differ run to run.
-    for text in ["planned in", "took "] {
+    for text in ["path found in", "took "] {
         let rect = h.get_by_label_contains(text).rect();
         h.mask(rect);
     }
@@ -283,7 +295,7 @@ fn the_json_export_describes_the_plan_as_planned() {
     let text = std::fs::read_to_string(dir.join("planned.json")).unwrap_or_else(|e| {
         panic!(
             "no export ({e}); status: {:?}",
-            h.state().status.as_ref().map(|s| &s.text)
+            h.state().notice.as_ref().map(|s| &s.text)
         )
     });
     let json: serde_json::Value = serde_json::from_str(&text).expect("the export is JSON");
