@@ -51,7 +51,6 @@ fn bench_retime(c: &mut Criterion) {
     let limits = RetimeLimits {
         v_max: vec![1.0; 6],
         a_max: vec![2.0; 6],
-        j_max: None,
     };
     let options = RetimeOptions::default();
     c.bench_function("retime_6dof_5s_then_sample_1khz", |b| {

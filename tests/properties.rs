@@ -208,7 +208,7 @@ proptest! {
             prop_assert!((contact.distance() - d).abs() < 1e-9, "pair distance {} vs {}", contact.distance(), d);
         }
         prop_assume!(report.is_free());
-        let (d, at) = dense_edge(&robot, &obstacles, &[], &a, &b);
+        let (d, at) = dense_edge(&|q| min_distance(&robot, &obstacles, &[], q), &a, &b);
         prop_assert!(d >= clearance - 1e-9, "proven edge reaches {} m < {} at {:?}", d, clearance, at);
         // The dense check really is at most 0.1° apart.
         let span = a.iter().zip(&b).map(|(x, y)| (y - x).abs()).fold(0.0, f64::max);

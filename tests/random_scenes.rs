@@ -2,7 +2,8 @@
 //! start and joint goal), planned with every planner and smoothed with every method through
 //! `Scene::plan()`; every returned path, its shortened form, the smoothing waypoints and the
 //! trajectory (every 1 ms, and finer wherever a joint moves more than 0.1° between
-//! evaluations) are checked with the independent routine of `common`.
+//! evaluations) are checked with the independent models of `common`: balls, floor, base column
+//! and the arm against itself (the seed scene's world, the physical one).
 //!
 //! `cargo test --test random_scenes` runs 12 scenes; `ARMVIZ_RANDOM_SCENES=N` runs N (use a
 //! release build for large N), from scene `ARMVIZ_RANDOM_SCENES_FROM` (default 0). The counts
@@ -12,10 +13,12 @@ mod common;
 
 use std::sync::Mutex;
 
+use armviz::collision::WorldOptions;
 use armviz::plan::Algorithm;
 use armviz::scene::{Goal, PlanFailure, Scene, builtin_scene};
 use armviz::traj::Method;
-use common::{dense_path, dense_trajectory, min_distance};
+use common::world::IndependentWorld;
+use common::{dense_path, dense_trajectory};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -33,6 +36,7 @@ fn random_free_q(
     near: Option<(&[f64], f64)>,
 ) -> Option<Vec<f64>> {
     let world = scene.collision_world();
+    let independent = independent_world(scene);
     for _ in 0..1000 {
         let q: Vec<f64> = scene
             .robot
@@ -44,12 +48,23 @@ fn random_free_q(
                 None => rng.random_range(*lo..*hi),
             })
             .collect();
-        let independent = min_distance(&scene.robot, &scene.obstacles, &[], &q);
-        if !world.check(&q).collides() && independent >= scene.clearance + 1e-6 {
+        let margin = scene.clearance + 1e-6;
+        if !world.check(&q).collides() && independent.distance(&q, margin) >= margin {
             return Some(q);
         }
     }
     None
+}
+
+/// The scene's world (it has no touched target) by the independent models.
+fn independent_world(scene: &Scene) -> IndependentWorld<'_> {
+    IndependentWorld::new(
+        &scene.robot,
+        &scene.obstacles,
+        &[],
+        scene.world,
+        scene.clearance,
+    )
 }
 
 /// Scene `index`: 4–12 balls in the arm's reach, a free start and a free joint goal: uniform
@@ -127,6 +142,8 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
     let robot = &scene.robot;
     let clearance = scene.clearance;
     let free = |d: f64| d >= clearance - SLACK;
+    let independent = independent_world(scene);
+    let distance = |q: &[f64]| independent.distance(q, clearance - SLACK);
     for (p, algorithm) in Algorithm::ALL.into_iter().enumerate() {
         'methods: for method in Method::ALL {
             let mut s = scene.clone();
@@ -170,7 +187,7 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
                 if let Some(q) = line.iter().find(|q| !robot.within_limits(q)) {
                     bad(format!("{name} leaves the joint limits at {q:?}"));
                 }
-                let d = dense_path(robot, &scene.obstacles, &[], line);
+                let d = dense_path(&distance, line);
                 if !free(d) {
                     bad(format!("{name} comes {d} m close (clearance {clearance})"));
                 }
@@ -184,7 +201,7 @@ fn check_scene(scene: &Scene, counts: &Mutex<Counts>) {
             if !(rest(&first.qd) && rest(&first.qdd) && rest(&last.qd) && rest(&last.qdd)) {
                 bad("the trajectory does not start and end at rest".into());
             }
-            let (d, t, checked) = dense_trajectory(robot, &scene.obstacles, &[], traj, DT);
+            let (d, t, checked) = dense_trajectory(&distance, traj, DT);
             if !free(d) {
                 bad(format!("the trajectory comes {d} m close at t = {t} s"));
             }
@@ -258,18 +275,21 @@ fn random_scenes_plan_valid_paths_and_trajectories() {
     assert!(counts.checked >= solved * 100);
 }
 
-/// The scene generator itself: endpoints free by the independent check, 4–12 balls.
+/// The scene generator itself: endpoints free by the independent check, 4–12 balls, the
+/// physical world.
 #[test]
 fn random_scenes_are_well_formed() {
     for i in 0..20 {
         let scene = random_scene(i);
+        assert_eq!(scene.world, WorldOptions::PHYSICAL);
+        let independent = independent_world(&scene);
         assert!((4..=12).contains(&scene.obstacles.len()));
         let Some(Goal::Joints(goal)) = &scene.goal else {
             panic!("joint goal expected");
         };
         for q in [&scene.start, goal] {
             assert!(scene.robot.within_limits(q));
-            assert!(min_distance(&scene.robot, &scene.obstacles, &[], q) > scene.clearance);
+            assert!(independent.distance(q, scene.clearance) > scene.clearance);
         }
         assert_eq!(random_scene(i), scene, "the generator is deterministic");
     }

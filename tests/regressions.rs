@@ -103,6 +103,7 @@ fn a_stalled_min_snap_qp_falls_back_to_min_jerk() {
         method: Method::MinSnap,
         v_max: v,
         a_max: a,
+        j_max: None,
         max_rounds: armviz::scene::SMOOTHING_ROUNDS,
     };
     let smoothed = smooth_proven(&world, &path, &options).expect("a fallback trajectory");

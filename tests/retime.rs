@@ -11,7 +11,6 @@ fn limits(v_max: &[f64], a_max: &[f64]) -> RetimeLimits {
     RetimeLimits {
         v_max: v_max.to_vec(),
         a_max: a_max.to_vec(),
-        j_max: None,
     }
 }
 
@@ -357,10 +356,6 @@ fn bad_limits_and_still_paths_are_refused() {
     assert_eq!(e.to_string(), "a_max[0] = NaN must be finite");
     let e = retime(&curve, &limits(&[1.0], &[1.0, 1.0]), &options).unwrap_err();
     assert_eq!(e.to_string(), "v_max has 1 values, expected 2");
-    let mut jerk = limits(&[1.0, 1.0], &[1.0, 1.0]);
-    jerk.j_max = Some(vec![-1.0, 1.0]);
-    let e = retime(&curve, &jerk, &options).unwrap_err();
-    assert_eq!(e.to_string(), "j_max[0] = -1 must be > 0");
     let backwards = RetimeOptions {
         end_path_velocity: -1.0,
         ..Default::default()
@@ -396,4 +391,73 @@ fn repeated_waypoints_take_no_time() {
     ];
     assert!((1.0..1.003).contains(&(d[0] / want[0])) && (1.0..1.003).contains(&(d[2] / want[1])));
     assert_within_limits(&r, &v_max, &a_max);
+}
+
+/// The time-optimal method on every shipped scene: within 2% of the brute-force optimum along
+/// the very curve it retimes, limits held at and between samples, faster than the curve's own
+/// timing; with a jerk limit, jerk held too. Prints the before/after table of the README.
+#[test]
+fn every_shipped_scene_plans_time_optimal_within_2_percent_of_the_optimum() {
+    use armviz::scene::{BUILTIN_SCENES, JointLimit, builtin_scene};
+    use armviz::traj::Method;
+    for (name, _) in BUILTIN_SCENES {
+        let mut scene = builtin_scene(name).expect("built in");
+        scene.trajectory.method = Method::TimeOptimal;
+        let dof = scene.robot.dof();
+        let (v_max, a_max) = (
+            scene.trajectory.v_max.per_joint(dof),
+            scene.trajectory.a_max.per_joint(dof),
+        );
+        let planned = scene.plan().unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let smoothed = &planned.smoothed;
+        assert_eq!(smoothed.method, Method::TimeOptimal, "{name}");
+        let retiming = smoothed.retiming.as_ref().expect("retimed");
+        let curve = retiming.curve.as_ref().expect("the curve retimed");
+        let duration = smoothed.trajectory.duration();
+        let optimum = phase_plane_duration(curve, &v_max, &a_max, 100_000);
+        let ratio = duration / optimum;
+        assert!(
+            (0.999..=1.02).contains(&ratio),
+            "{name}: {duration} vs {optimum}"
+        );
+        assert!(duration < retiming.duration_before, "{name}");
+        let total: f64 = smoothed.durations.iter().sum();
+        assert!(
+            (total - duration).abs() < 1e-9,
+            "{name}: durations sum to {total}"
+        );
+        assert_eq!(smoothed.durations.len(), smoothed.waypoints.len() - 1);
+        let (sampled, bounded) = peak_ratios(&smoothed.trajectory, &v_max, &a_max, 1e-3);
+        assert!(
+            sampled <= 1.0 && bounded <= 1.0,
+            "{name}: {sampled} {bounded}"
+        );
+        assert!(sampled > 0.999, "{name}: a limit is reached ({sampled})");
+
+        scene.trajectory.j_max = Some(JointLimit::Same(10.0));
+        let jerky = scene
+            .plan()
+            .unwrap_or_else(|e| panic!("{name} with j_max: {e:?}"));
+        let traj = &jerky.smoothed.trajectory;
+        for piece in 0..traj.durations().len() {
+            for j in 0..dof {
+                assert!(
+                    piece_peak(traj, piece, 3, j, 10.0) <= 10.0,
+                    "{name}: jerk, joint {j}"
+                );
+            }
+        }
+        let (sampled, bounded) = peak_ratios(traj, &v_max, &a_max, 1e-3);
+        assert!(
+            sampled <= 1.0 && bounded <= 1.0,
+            "{name} with j_max: {sampled} {bounded}"
+        );
+        println!(
+            "{name}: {:.2} s before, {duration:.2} s time-optimal ({:.3} of the optimum), \
+             {:.2} s with j_max 10",
+            retiming.duration_before,
+            ratio,
+            traj.duration()
+        );
+    }
 }

@@ -16,6 +16,7 @@ fn options(method: Method) -> SmoothingOptions {
         method,
         v_max: vec![1.0; 6],
         a_max: vec![2.0; 6],
+        j_max: None,
         max_rounds: armviz::scene::SMOOTHING_ROUNDS,
     }
 }
@@ -140,7 +141,7 @@ fn every_plan_trajectory_starts_and_ends_at_rest_at_start_and_goal() {
         let vb = traj.derivative_bound(1);
         assert!(
             vb.iter()
-                .all(|v| *v <= scene.trajectory.v_max * (1.0 + 1e-9)),
+                .all(|v| *v <= scene.trajectory.v_max.largest() * (1.0 + 1e-9)),
             "{name}: {vb:?}"
         );
         let world = scene.collision_world();
@@ -211,4 +212,83 @@ fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
         err.contains("velocity limit 0.5 rad/s on joint 0 infeasible"),
         "{err}"
     );
+}
+
+#[test]
+fn time_optimal_requests_take_the_trapezoid_time_and_refuse_what_they_cannot_do() {
+    // One straight segment: joint 0 moves 1 rad (joint 1 0.5 rad) under v 1 rad/s, a 2 rad/s²:
+    // a trapezoid of 1/v + v/a = 1.5 s, joint 0 being the slower.
+    let (code, out, err) = traj_command(
+        r#"{"waypoints": [[0,0],[1,0.5]], "method": "time-optimal", "v_max": 1, "a_max": 2, "dt": 0.001}"#,
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let durations = v["durations"].as_array().unwrap();
+    assert_eq!(durations.len(), 1, "one waypoint-to-waypoint time");
+    let total = durations[0].as_f64().unwrap();
+    assert!((1.5..1.5 * 1.005).contains(&total), "{total}");
+    let samples = v["samples"].as_array().unwrap();
+    let peak = |key: &str| {
+        samples
+            .iter()
+            .map(|s| s[key][0].as_f64().unwrap().abs())
+            .fold(0.0, f64::max)
+    };
+    // Both limits reached, neither exceeded.
+    assert!((0.99..=1.0).contains(&peak("qd")), "{}", peak("qd"));
+    assert!((1.98..=2.0).contains(&peak("qdd")), "{}", peak("qdd"));
+    // Per-joint limits, joint 1 at 0.25 rad/s: along the segment the path fraction σ has
+    // σ̇ <= min(1 / 1, 0.25 / 0.5) = 0.5 and σ̈ <= min(2 / 1, 2 / 0.5) = 2, so the trapezoid
+    // takes 1 / 0.5 + 0.5 / 2 = 2.25 s.
+    let (code, out, err) = traj_command(
+        r#"{"waypoints": [[0,0],[1,0.5]], "method": "time-optimal", "v_max": [1, 0.25], "a_max": 2, "dt": 0.01}"#,
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let total = v["durations"][0].as_f64().unwrap();
+    assert!((2.25..2.25 * 1.005).contains(&total), "{total}");
+    // A jerk limit: continuous accelerations, within it, and slower than without.
+    let (code, out, err) = traj_command(
+        r#"{"waypoints": [[0,0],[1,0.5]], "method": "time-optimal", "v_max": 1, "a_max": 2, "j_max": 10, "dt": 0.001}"#,
+    );
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let samples = v["samples"].as_array().unwrap();
+    let jerk = samples
+        .iter()
+        .map(|s| s["jerk"][0].as_f64().unwrap().abs())
+        .fold(0.0, f64::max);
+    assert!(jerk <= 10.0 && jerk > 5.0, "{jerk}");
+    let total = v["durations"][0].as_f64().unwrap();
+    assert!(total > 1.5 * 1.005, "{total}");
+    for (request, needle) in [
+        (
+            r#"{"waypoints": [[0],[1]], "method": "time-optimal", "dt": 0.1}"#,
+            "time-optimal needs `v_max` and `a_max`",
+        ),
+        (
+            r#"{"waypoints": [[0],[1]], "method": "min-jerk", "durations": [1], "j_max": 5, "dt": 0.1}"#,
+            "j_max is a time-optimal limit",
+        ),
+        (
+            r#"{"waypoints": [[0,0],[1,1]], "method": "time-optimal", "v_max": [1], "a_max": 1, "dt": 0.1}"#,
+            "v_max has 1 values, the waypoints have 2 joints",
+        ),
+        (
+            r#"{"waypoints": [[0,0],[1,1]], "method": "time-optimal", "v_max": [1, -1], "a_max": 1, "dt": 0.1}"#,
+            "v_max[1] = -1 must be a finite number > 0",
+        ),
+        (
+            r#"{"waypoints": [[0],[1]], "method": "time-optimal", "v_max": 1, "a_max": 1, "end_acceleration": [1], "dt": 0.1}"#,
+            "time-optimal cannot prescribe end accelerations",
+        ),
+    ] {
+        let (code, _, err) = traj_command(request);
+        assert_eq!(code, Some(2), "{request}: {err}");
+        assert!(
+            err.contains(needle),
+            "{request}: expected `{needle}` in {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1);
+    }
 }

@@ -8,11 +8,14 @@ use std::f64::consts::PI;
 
 use armviz::collision::{
     Ball, CollisionWorld, Contact, EdgeScratch, EdgeVerdict, FloorDistance, PairDistance, Scratch,
-    SelfDistance, WorldOptions, balls,
+    SelfDistance, WorldOptions, balls, fit_cylinders_to_links, uncovered_links,
 };
 use armviz::robot::{Axis, LinkCylinder, Robot};
 use armviz::scene::builtin_robot;
-use common::world::{rim_floor_height, sampled_floor_height, solid_distance, solids_at_least};
+use common::world::{
+    IndependentWorld, independently_checked_pairs, rim_floor_height, sampled_floor_height,
+    solid_distance,
+};
 use common::{DENSE_STEP, Solid, min_distance, solids};
 use parry3d::math::{Pose, Rotation, Vec3};
 use parry3d::shape::Cylinder as PCylinder;
@@ -30,14 +33,11 @@ const COLUMN: LinkCylinder = LinkCylinder {
 };
 const COLUMN_INDEX: usize = 8;
 
-/// The built-in Puma560 with its base column as cylinder 8. The scene layer does not accept
-/// frame 0 in robot files yet; until `puma560.toml` carries the column it is added here.
+/// The built-in Puma560, whose base column is cylinder 8.
 fn puma() -> Robot {
-    let mut robot = builtin_robot();
-    match robot.cylinders.get(COLUMN_INDEX) {
-        Some(c) => assert_eq!(*c, COLUMN),
-        None => robot.cylinders.push(COLUMN),
-    }
+    let robot = builtin_robot();
+    assert_eq!(robot.cylinders.len(), COLUMN_INDEX + 1);
+    assert_eq!(robot.cylinders[COLUMN_INDEX], COLUMN);
     robot
 }
 
@@ -62,18 +62,6 @@ fn random_balls(n: usize, rng: &mut ChaCha8Rng) -> Vec<Ball> {
         .collect()
 }
 
-/// The pairs on different frames that are at least the clearance apart at q = 0, by the
-/// independent distance.
-fn independently_checked_pairs(robot: &Robot) -> Vec<[usize; 2]> {
-    let solids = solids(robot, &[0.0; 6]);
-    let n = robot.cylinders.len();
-    (0..n)
-        .flat_map(|a| (a + 1..n).map(move |b| [a, b]))
-        .filter(|&[a, b]| robot.cylinders[a].frame != robot.cylinders[b].frame)
-        .filter(|&[a, b]| solids_at_least(&solids[a], &solids[b], CLEARANCE))
-        .collect()
-}
-
 #[test]
 fn the_puma_checks_16_arm_pairs_and_the_column_against_every_arm_cylinder() {
     let robot = puma();
@@ -89,7 +77,7 @@ fn the_puma_checks_16_arm_pairs_and_the_column_against_every_arm_cylinder() {
     );
     assert_eq!(column.len(), 8, "{column:?}");
     assert_eq!(checked.len(), 24);
-    assert_eq!(checked, independently_checked_pairs(&robot));
+    assert_eq!(checked, independently_checked_pairs(&robot, CLEARANCE));
     // The allowed ones are the touching joint housings: 36 pairs, 2 on one frame, 24 checked.
     assert_eq!(world.allowed_pairs().len(), 10);
     // The column stands on the floor: world z from 0 to 0.40 m.
@@ -152,7 +140,7 @@ fn independent_check(
 #[test]
 fn random_configurations_agree_with_the_independent_model() {
     let robot = puma();
-    let pairs = independently_checked_pairs(&robot);
+    let pairs = independently_checked_pairs(&robot, CLEARANCE);
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let mut scratch = Scratch::default();
     let (mut colliding, mut by_floor, mut by_self) = (0, 0, 0);
@@ -260,7 +248,7 @@ fn random_configurations_agree_with_parry_within_its_f32_tolerance() {
 fn the_balls_only_model_ignores_floor_and_self() {
     let robot = puma();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
-    let pairs = independently_checked_pairs(&robot);
+    let pairs = independently_checked_pairs(&robot, CLEARANCE);
     let balls_only = CollisionWorld::new(robot.clone(), Vec::new(), &[], CLEARANCE);
     assert_eq!(balls_only.options(), WorldOptions::BALLS_ONLY);
     let world = physical(robot.clone(), &[]);
@@ -497,30 +485,17 @@ fn pair_distances_and_floor_heights_change_no_faster_than_their_bounds() {
     assert!(tightest > 0.5, "largest change / bound {tightest}");
 }
 
-/// Whether `q` keeps the clearance from balls, floor and the checked pairs, by the
-/// independent models.
-fn independently_free(robot: &Robot, obstacles: &[Ball], pairs: &[[usize; 2]], q: &[f64]) -> bool {
-    let solids = solids(robot, q);
-    min_distance(robot, obstacles, &[], q) >= CLEARANCE
-        && solids
-            .iter()
-            .zip(&robot.cylinders)
-            .all(|(s, c)| c.frame == 0 || rim_floor_height(s, 0.0) >= CLEARANCE)
-        && pairs
-            .iter()
-            .all(|&[a, b]| solids_at_least(&solids[a], &solids[b], CLEARANCE))
-}
-
 #[test]
 fn proven_edges_hold_under_a_dense_check_of_floor_column_and_arm() {
     let robot = puma();
-    let pairs = independently_checked_pairs(&robot);
     let mut rng = ChaCha8Rng::seed_from_u64(21);
     let mut scratch = EdgeScratch::default();
     let (mut proven, mut found) = (0, 0);
     for round in 0..400 {
         let obstacles = random_balls(round % 3, &mut rng);
         let world = physical(robot.clone(), &obstacles);
+        let independent =
+            IndependentWorld::new(&robot, &obstacles, &[], WorldOptions::PHYSICAL, CLEARANCE);
         let (a, b) = random_edge(&mut rng, 0.5);
         let report = world.prove_edge(&a, &b, &mut scratch);
         match report.verdict {
@@ -534,7 +509,7 @@ fn proven_edges_hold_under_a_dense_check_of_floor_column_and_arm() {
                 for i in 0..=n {
                     let q = lerp(&a, &b, i as f64 / n as f64);
                     assert!(
-                        independently_free(&robot, &obstacles, &pairs, &q),
+                        independent.distance(&q, CLEARANCE) >= CLEARANCE,
                         "edge {a:?} -> {b:?} at {q:?}"
                     );
                 }
@@ -592,4 +567,55 @@ fn curve_proofs_by_joint_rates_match_edge_proofs_and_per_cylinder_weights_are_lo
         looser > 5,
         "the pair bound saved checks on {looser} of 20 edges"
     );
+}
+
+#[test]
+fn the_builtin_puma_covers_its_links() {
+    assert_eq!(uncovered_links(&puma()), vec![]);
+}
+
+#[test]
+fn a_longer_upper_arm_leaves_a_hole_before_the_elbow_until_fitted() {
+    let mut robot = puma();
+    robot.links[2].a = 0.6;
+    let holes = uncovered_links(&robot);
+    assert_eq!(holes.len(), 1, "{holes:?}");
+    let hole = holes[0];
+    // The upper-arm cylinder (frame 2, x from 0 to 0.435) ends 0.165 m short of the elbow.
+    assert_eq!(hole.link, 3);
+    assert!((hole.from - 0.435).abs() < 1e-12, "{hole:?}");
+    assert!((hole.to - 0.6).abs() < 1e-12 && (hole.length - 0.165).abs() < 1e-12);
+    assert_eq!(
+        hole.describe(),
+        "link 3: 0.165 m of the bone is outside every cylinder (from 0.435 m to 0.600 m)"
+    );
+    let before = robot.cylinders.clone();
+    assert_eq!(fit_cylinders_to_links(&mut robot), vec![]);
+    // Only the upper-arm cylinder changed, and only its far end.
+    for (i, (was, now)) in before.iter().zip(&robot.cylinders).enumerate() {
+        if i == 2 {
+            assert_eq!((now.from, now.radius), (was.from, was.radius));
+            assert!((now.to - 0.6).abs() < 1e-12, "{now:?}");
+        } else {
+            assert_eq!(was, now, "cylinder {i}");
+        }
+    }
+    // The independent model agrees: the elbow end of the bone is now inside cylinder 2.
+    let elbow = solids(&robot, &[0.0; 6])[2].b;
+    let frames = common::reference_fk(&robot, &[0.0; 6]);
+    let origin3 = nalgebra::Vector3::new(frames[2][(0, 3)], frames[2][(1, 3)], frames[2][(2, 3)]);
+    assert!((elbow - origin3).norm() < 1e-12);
+}
+
+#[test]
+fn a_bone_off_every_cylinder_axis_stays_flagged() {
+    let mut robot = puma();
+    // The forearm offset a3 grows from 0.02 m to 0.3 m, sideways out of the elbow housing,
+    // and no cylinder of frame 3 runs along its x axis.
+    robot.links[3].a = 0.3;
+    let holes = fit_cylinders_to_links(&mut robot);
+    assert_eq!(holes.iter().map(|h| h.link).collect::<Vec<_>>(), vec![4]);
+    // The elbow housing (radius 0.09) covers the offset's first 0.09 m.
+    assert!((holes[0].from - 0.09).abs() < 1e-12, "{:?}", holes[0]);
+    assert!((holes[0].to - 0.3).abs() < 1e-12, "{:?}", holes[0]);
 }

@@ -9,11 +9,12 @@ use super::CliError;
 use super::kinematics::rotation_from_rows;
 use super::scene_or_seed;
 use crate::robot::solve_ik;
-use crate::scene::{Scene, one_line};
+use crate::scene::{JointLimit, Scene, one_line};
 use crate::traj::{
     CartesianPath, EndConditions, IkClosures, JointLimits, MAX_SAMPLES, MIN_SEGMENT_DURATION,
-    Method, MinSnapOptions, MoveLOptions, Sample, TimeLaw, TrajError, allocate_durations,
-    check_sample_count, min_snap, move_l, move_l_duration, time_scale,
+    Method, MinSnapOptions, MoveLOptions, PiecewisePoly, RetimeLimits, RetimeOptions, Sample,
+    TimeLaw, TrajError, allocate_durations, check_sample_count, jerk_limited_min_jerk, min_snap,
+    move_l, move_l_duration, retime, time_scale,
 };
 
 /// The trajectory request (README, "Trajectory requests"), with its limit and pose keys.
@@ -34,10 +35,13 @@ struct TrajRequest {
     end_acceleration: Option<Vec<f64>>,
     start_jerk: Option<Vec<f64>>,
     end_jerk: Option<Vec<f64>>,
-    /// Joint speed and acceleration limits (rad/s, rad/s²); min-snap enforces them everywhere
-    /// in its QP, the other methods by time scaling.
-    v_max: Option<f64>,
-    a_max: Option<f64>,
+    /// Joint speed and acceleration limits (rad/s, rad/s²), a number or one per joint;
+    /// min-snap enforces them everywhere in its QP, time-optimal retimes to them, the other
+    /// methods scale time to them.
+    v_max: Option<JointLimit>,
+    a_max: Option<JointLimit>,
+    /// Time-optimal only: joint jerk limits (rad/s³), a number or one per joint.
+    j_max: Option<JointLimit>,
     /// min-snap: joint position limits `[lo, hi]` per joint, enforced everywhere.
     position_limits: Option<Vec<[f64; 2]>>,
     /// Poses: tool speed limits, m/s and rad/s.
@@ -105,12 +109,45 @@ pub fn traj_answer(text: &str, scene: &Scene, max_samples: usize) -> Result<Stri
     })
 }
 
+/// A request's joint limit for `dof` joints: every value finite and > 0.
+fn joint_limit(
+    name: &str,
+    limit: Option<&JointLimit>,
+    dof: usize,
+) -> Result<Option<Vec<f64>>, String> {
+    let Some(limit) = limit else {
+        return Ok(None);
+    };
+    if let JointLimit::PerJoint(v) = limit
+        && v.len() != dof
+    {
+        return Err(format!(
+            "{name} has {} values, the waypoints have {dof} joints",
+            v.len()
+        ));
+    }
+    let values = limit.per_joint(dof);
+    for (j, v) in values.iter().enumerate() {
+        let what = match limit {
+            JointLimit::Same(_) => name.to_string(),
+            JointLimit::PerJoint(_) => format!("{name}[{j}]"),
+        };
+        positive(&what, Some(*v))?;
+    }
+    Ok(Some(values))
+}
+
 fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliError> {
     let request: TrajRequest =
         serde_json::from_str(text).map_err(|e| CliError::input(e.to_string()))?;
     let bad = CliError::input;
-    let v_max = positive("v_max", request.v_max).map_err(bad)?;
-    let a_max = positive("a_max", request.a_max).map_err(bad)?;
+    let dof = match &request.waypoints {
+        Some(w) => w.first().map_or(0, Vec::len),
+        None => scene.robot.dof(),
+    };
+    let v_max = joint_limit("v_max", request.v_max.as_ref(), dof).map_err(bad)?;
+    let a_max = joint_limit("a_max", request.a_max.as_ref(), dof).map_err(bad)?;
+    let j_max = joint_limit("j_max", request.j_max.as_ref(), dof).map_err(bad)?;
     if !(request.dt.is_finite() && request.dt > 0.0) {
         return Err(bad(format!(
             "dt = {} must be a finite number > 0",
@@ -125,7 +162,14 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
         (Some(_), Some(_)) | (None, None) => {
             Err(bad("give exactly one of `waypoints` or `poses`".into()))
         }
-        (Some(waypoints), None) => joint_space(&request, waypoints, v_max, a_max, budget),
+        (Some(waypoints), None) => {
+            let limits = Limits {
+                v_max,
+                a_max,
+                j_max,
+            };
+            joint_space(&request, waypoints, &limits, budget)
+        }
         (None, Some(poses)) => cartesian(&request, poses, scene, budget),
     }
 }
@@ -144,21 +188,35 @@ impl SampleBudget {
     }
 }
 
+/// A request's joint limits, one value per joint.
+struct Limits {
+    v_max: Option<Vec<f64>>,
+    a_max: Option<Vec<f64>>,
+    j_max: Option<Vec<f64>>,
+}
+
 fn joint_space(
     request: &TrajRequest,
     waypoints: &[Vec<f64>],
-    v_max: Option<f64>,
-    a_max: Option<f64>,
+    limits: &Limits,
     budget: SampleBudget,
 ) -> Result<String, CliError> {
     let bad = CliError::input;
+    let (v_max, a_max) = (limits.v_max.as_ref(), limits.a_max.as_ref());
     let method: Method = request
         .method
         .as_deref()
         .unwrap_or("min-jerk")
         .parse()
         .map_err(|e: String| bad(format!("method: {e}")))?;
-    let dof = waypoints.first().map(Vec::len).unwrap_or(0);
+    if method == Method::TimeOptimal && (v_max.is_none() || a_max.is_none()) {
+        return Err(bad("time-optimal needs `v_max` and `a_max`".into()));
+    }
+    if limits.j_max.is_some() && method != Method::TimeOptimal {
+        return Err(bad(
+            "j_max is a time-optimal limit (method \"time-optimal\")".into(),
+        ));
+    }
     let ends = EndConditions {
         start_velocity: request.start_velocity.clone(),
         end_velocity: request.end_velocity.clone(),
@@ -170,13 +228,8 @@ fn joint_space(
     let durations = match &request.durations {
         Some(d) => d.clone(),
         None => match (v_max, a_max) {
-            (Some(v), Some(a)) => allocate_durations(
-                waypoints,
-                &vec![v; dof],
-                &vec![a; dof],
-                MIN_SEGMENT_DURATION,
-            )
-            .map_err(|e| bad(e.to_string()))?,
+            (Some(v), Some(a)) => allocate_durations(waypoints, v, a, MIN_SEGMENT_DURATION)
+                .map_err(|e| bad(e.to_string()))?,
             _ => {
                 return Err(bad(
                     "give `durations`, or `v_max` and `a_max` to allocate them".into(),
@@ -187,8 +240,8 @@ fn joint_space(
     let built = if method == Method::MinSnap {
         let limits = JointLimits {
             position: request.position_limits.clone(),
-            velocity: v_max.map(|v| vec![v; dof]),
-            acceleration: a_max.map(|a| vec![a; dof]),
+            velocity: v_max.cloned(),
+            acceleration: a_max.cloned(),
         };
         min_snap(
             waypoints,
@@ -206,12 +259,19 @@ fn joint_space(
         method.build(waypoints, &durations, &ends)
     };
     let trajectory = built.map_err(classify)?;
-    let trajectory = match (method, v_max, a_max) {
-        (Method::MinSnap, _, _) | (_, None, _) | (_, _, None) => trajectory,
-        (_, Some(v), Some(a)) => {
-            time_scale(&trajectory, &vec![v; dof], &vec![a; dof])
+    let (trajectory, durations) = match (method, v_max, a_max) {
+        (Method::TimeOptimal, Some(v), Some(a)) => {
+            time_optimal(&trajectory, waypoints, &ends, v, a, limits.j_max.as_deref())
                 .map_err(classify)?
-                .0
+        }
+        (Method::MinSnap, _, _) | (_, None, _) | (_, _, None) => {
+            let durations = trajectory.durations().to_vec();
+            (trajectory, durations)
+        }
+        (_, Some(v), Some(a)) => {
+            let scaled = time_scale(&trajectory, v, a).map_err(classify)?.0;
+            let durations = scaled.durations().to_vec();
+            (scaled, durations)
         }
     };
     budget.admit(trajectory.duration())?;
@@ -219,11 +279,59 @@ fn joint_space(
     let samples = trajectory
         .sample_pinned(budget.dt, first, last)
         .map_err(classify)?;
-    serde_json::to_string(&TrajAnswer {
-        durations: trajectory.durations().to_vec(),
-        samples,
-    })
-    .map_err(|e| CliError::job(format!("cannot encode: {e}")))
+    serde_json::to_string(&TrajAnswer { durations, samples })
+        .map_err(|e| CliError::job(format!("cannot encode: {e}")))
+}
+
+/// The min-jerk `curve` through `waypoints` retimed as fast as the limits allow, and its
+/// waypoint-to-waypoint durations. End velocities are kept (the path moves at the curve's own
+/// speed where one is given); end accelerations cannot be prescribed. With `j_max`: a new
+/// min-jerk curve on the retimed waypoint times, scaled to v, a and j (from rest to rest).
+fn time_optimal(
+    curve: &PiecewisePoly,
+    waypoints: &[Vec<f64>],
+    ends: &EndConditions,
+    v_max: &[f64],
+    a_max: &[f64],
+    j_max: Option<&[f64]>,
+) -> Result<(PiecewisePoly, Vec<f64>), TrajError> {
+    let moving = |v: &Option<Vec<f64>>| v.as_ref().is_some_and(|v| v.iter().any(|x| *x != 0.0));
+    if [
+        &ends.start_acceleration,
+        &ends.end_acceleration,
+        &ends.start_jerk,
+        &ends.end_jerk,
+    ]
+    .into_iter()
+    .any(moving)
+    {
+        return Err(TrajError::Unsupported(
+            "time-optimal cannot prescribe end accelerations or jerks",
+        ));
+    }
+    let (start_moves, end_moves) = (moving(&ends.start_velocity), moving(&ends.end_velocity));
+    if j_max.is_some() && (start_moves || end_moves) {
+        return Err(TrajError::Unsupported(
+            "time-optimal with j_max runs from rest to rest",
+        ));
+    }
+    let limits = RetimeLimits {
+        v_max: v_max.to_vec(),
+        a_max: a_max.to_vec(),
+    };
+    let options = RetimeOptions {
+        start_path_velocity: f64::from(u8::from(start_moves)),
+        end_path_velocity: f64::from(u8::from(end_moves)),
+        ..RetimeOptions::default()
+    };
+    match j_max {
+        Some(j_max) => jerk_limited_min_jerk(waypoints, curve, &limits, j_max),
+        None => {
+            let retimed = retime(curve, &limits, &options)?;
+            let durations = retimed.break_durations();
+            Ok((retimed.trajectory, durations))
+        }
+    }
 }
 
 /// Infeasible limits and unreachable poses are jobs that cannot be done (1); the rest is input.

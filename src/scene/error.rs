@@ -71,6 +71,7 @@ pub enum TrajectoryField {
     Dt,
     VMax,
     AMax,
+    JMax,
 }
 
 /// A field of a scene file.
@@ -161,6 +162,7 @@ impl fmt::Display for TrajectoryField {
             TrajectoryField::Dt => "dt",
             TrajectoryField::VMax => "v_max",
             TrajectoryField::AMax => "a_max",
+            TrajectoryField::JMax => "j_max",
         })
     }
 }

@@ -10,6 +10,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 use toml::Spanned;
 
+use super::JointLimit;
 use crate::robot::{Axis, Convention};
 
 /// A value read from no file, for the writer: spans only place read errors.
@@ -194,6 +195,7 @@ pub struct PlannerFile {
 pub struct TrajectoryFile {
     pub method: Option<Spanned<String>>,
     pub dt: Option<Spanned<f64>>,
-    pub v_max: Option<Spanned<f64>>,
-    pub a_max: Option<Spanned<f64>>,
+    pub v_max: Option<Spanned<JointLimit>>,
+    pub a_max: Option<Spanned<JointLimit>>,
+    pub j_max: Option<Spanned<JointLimit>>,
 }

@@ -42,15 +42,54 @@ pub enum Goal {
     Pose(Pose),
 }
 
+/// A joint limit as the files give it: one number for every joint, or one per joint.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum JointLimit {
+    Same(f64),
+    PerJoint(Vec<f64>),
+}
+
+impl JointLimit {
+    /// The limit of each of `dof` joints (a per-joint list is validated to have `dof`).
+    pub fn per_joint(&self, dof: usize) -> Vec<f64> {
+        match self {
+            JointLimit::Same(v) => vec![*v; dof],
+            JointLimit::PerJoint(v) => v.clone(),
+        }
+    }
+
+    /// The one value when every joint has it, for a single editor field.
+    pub fn same(&self) -> Option<f64> {
+        match self {
+            JointLimit::Same(v) => Some(*v),
+            JointLimit::PerJoint(v) => v
+                .split_first()
+                .filter(|(first, rest)| rest.iter().all(|x| x == *first))
+                .map(|(first, _)| *first),
+        }
+    }
+
+    /// The largest joint's limit.
+    pub fn largest(&self) -> f64 {
+        match self {
+            JointLimit::Same(v) => *v,
+            JointLimit::PerJoint(v) => v.iter().copied().fold(0.0, f64::max),
+        }
+    }
+}
+
 /// The `[trajectory]` section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectorySettings {
     pub method: Method,
     pub dt: f64,
-    /// Joint speed limit, rad/s, for time allocation.
-    pub v_max: f64,
-    /// Joint acceleration limit, rad/s².
-    pub a_max: f64,
+    /// Joint speed limits, rad/s.
+    pub v_max: JointLimit,
+    /// Joint acceleration limits, rad/s².
+    pub a_max: JointLimit,
+    /// Joint jerk limits, rad/s³ (time-optimal only); `None`: jerk is free.
+    pub j_max: Option<JointLimit>,
 }
 
 impl Default for TrajectorySettings {
@@ -58,8 +97,9 @@ impl Default for TrajectorySettings {
         Self {
             method: Method::MinJerk,
             dt: 0.01,
-            v_max: 1.0,
-            a_max: 2.0,
+            v_max: JointLimit::Same(1.0),
+            a_max: JointLimit::Same(2.0),
+            j_max: None,
         }
     }
 }

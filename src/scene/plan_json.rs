@@ -30,6 +30,19 @@ struct Smoothing {
     /// Smoothing kept colliding: the trajectory stops at every waypoint instead.
     stops_at_waypoints: bool,
     proof_checks: u64,
+    /// Time-optimal: how the trajectory was timed; absent for the other methods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    retimed: Option<RetimedJson>,
+}
+
+#[derive(Serialize)]
+struct RetimedJson {
+    /// The curve's duration before retiming, s.
+    duration_before: f64,
+    /// "the curve's": the configurations are the proven curve's, only their times changed;
+    /// "its own" (with j_max): a new min-jerk curve on the retimed waypoint times, proven anew.
+    proof: &'static str,
+    jerk_limited: bool,
 }
 
 #[derive(Serialize)]
@@ -66,7 +79,7 @@ pub fn plan_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<Stri
         waypoints: &smoothed.waypoints,
         trajectory: TrajectoryJson {
             method: smoothed.method.name(),
-            durations: smoothed.trajectory.durations().to_vec(),
+            durations: smoothed.durations.clone(),
             samples,
             proven_free: true,
             smoothing: Smoothing {
@@ -74,6 +87,15 @@ pub fn plan_json(scene: &Scene, planned: &Planned, timings: bool) -> Result<Stri
                 rounds: smoothed.rounds,
                 stops_at_waypoints: smoothed.stops_at_waypoints,
                 proof_checks: smoothed.checks,
+                retimed: smoothed.retiming.as_ref().map(|r| RetimedJson {
+                    duration_before: r.duration_before,
+                    proof: if r.curve.is_some() {
+                        "the curve's"
+                    } else {
+                        "its own"
+                    },
+                    jerk_limited: scene.trajectory.j_max.is_some(),
+                }),
             },
         },
         goal: &planned.goal,

@@ -162,8 +162,9 @@ impl Scene {
         let dof = self.robot.dof();
         SmoothingOptions {
             method: self.trajectory.method,
-            v_max: vec![self.trajectory.v_max; dof],
-            a_max: vec![self.trajectory.a_max; dof],
+            v_max: self.trajectory.v_max.per_joint(dof),
+            a_max: self.trajectory.a_max.per_joint(dof),
+            j_max: self.trajectory.j_max.as_ref().map(|j| j.per_joint(dof)),
             max_rounds: SMOOTHING_ROUNDS,
         }
     }

@@ -13,10 +13,11 @@ use super::check::{
 use super::error::{Field, FieldError, ObstacleField, PlannerField, SceneError, TrajectoryField};
 use super::file::{GoalFile, ObstacleFile, PlannerFile, SceneFile, TrajectoryFile, WorldFile};
 use super::read_robot::{RobotResolver, robot_from_section};
-use super::{Goal, Scene, TrajectorySettings};
+use super::{Goal, JointLimit, Scene, TrajectorySettings};
 use crate::collision::{Ball, WorldOptions};
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig};
 use crate::robot::{Pose, Robot};
+use crate::traj::Method;
 
 /// Where the text being validated came from, to place errors.
 pub struct Source<'a> {
@@ -262,7 +263,36 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
     Ok(config)
 }
 
-fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySettings, SceneError> {
+/// A joint limit: a number or one per joint, each > 0 and at most `MAX_RATE`.
+fn joint_limit(
+    src: &Source,
+    value: &Spanned<JointLimit>,
+    field: Field,
+    dof: usize,
+) -> Result<JointLimit, SceneError> {
+    let limit = value.get_ref();
+    let values = match limit {
+        JointLimit::Same(v) => vec![*v],
+        JointLimit::PerJoint(v) if v.len() != dof => {
+            let message = format!("has {} values, the robot has {dof} joints", v.len());
+            return Err(src.at(value, field, message));
+        }
+        JointLimit::PerJoint(v) => v.clone(),
+    };
+    for (j, v) in values.iter().enumerate() {
+        positive(*v, MAX_RATE).map_err(|message| match limit {
+            JointLimit::Same(_) => src.at(value, field, message),
+            JointLimit::PerJoint(_) => src.at(value, field, format!("joint {}: {message}", j + 1)),
+        })?;
+    }
+    Ok(limit.clone())
+}
+
+fn trajectory(
+    src: &Source,
+    t: Option<&TrajectoryFile>,
+    dof: usize,
+) -> Result<TrajectorySettings, SceneError> {
     let mut settings = TrajectorySettings::default();
     let Some(t) = t else {
         return Ok(settings);
@@ -271,7 +301,7 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
     if let Some(m) = &t.method {
         settings.method = m
             .get_ref()
-            .parse::<crate::traj::Method>()
+            .parse::<Method>()
             .map_err(|e| src.at(m, key(TrajectoryField::Method), e))?;
     }
     if let Some(dt) = &t.dt {
@@ -284,10 +314,17 @@ fn trajectory(src: &Source, t: Option<&TrajectoryFile>) -> Result<TrajectorySett
         })?;
     }
     if let Some(v) = &t.v_max {
-        settings.v_max = src.number(v, key(TrajectoryField::VMax), |v| positive(v, MAX_RATE))?;
+        settings.v_max = joint_limit(src, v, key(TrajectoryField::VMax), dof)?;
     }
     if let Some(a) = &t.a_max {
-        settings.a_max = src.number(a, key(TrajectoryField::AMax), |v| positive(v, MAX_RATE))?;
+        settings.a_max = joint_limit(src, a, key(TrajectoryField::AMax), dof)?;
+    }
+    if let Some(j) = &t.j_max {
+        if settings.method != Method::TimeOptimal {
+            let message = "limits jerk only with method = \"time-optimal\"";
+            return Err(src.at(j, key(TrajectoryField::JMax), message));
+        }
+        settings.j_max = Some(joint_limit(src, j, key(TrajectoryField::JMax), dof)?);
     }
     Ok(settings)
 }
@@ -359,6 +396,7 @@ pub fn scene_from_file(
         Some(g) => Some(goal(src, g, &robot, obstacles.len())?),
         None => None,
     };
+    let trajectory = trajectory(src, file.trajectory.as_ref(), robot.dof())?;
     Ok(Scene {
         name: file.name.unwrap_or_else(|| "scene".to_string()),
         clearance,
@@ -367,7 +405,7 @@ pub fn scene_from_file(
         start,
         goal,
         planner: planner(src, file.planner.as_ref())?,
-        trajectory: trajectory(src, file.trajectory.as_ref())?,
+        trajectory,
         world: world(src, file.world.as_ref())?,
     })
 }

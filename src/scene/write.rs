@@ -107,8 +107,9 @@ fn trajectory_file(t: &TrajectorySettings) -> TrajectoryFile {
     TrajectoryFile {
         method: Some(unspanned(t.method.name().to_string())),
         dt: Some(unspanned(t.dt)),
-        v_max: Some(unspanned(t.v_max)),
-        a_max: Some(unspanned(t.a_max)),
+        v_max: Some(unspanned(t.v_max.clone())),
+        a_max: Some(unspanned(t.a_max.clone())),
+        j_max: t.j_max.clone().map(unspanned),
     }
 }
 
@@ -150,7 +151,7 @@ mod tests {
     use super::*;
     use crate::plan::Algorithm;
     use crate::robot::{Convention, touch_pose};
-    use crate::scene::builtin_scene;
+    use crate::scene::{JointLimit, builtin_scene};
     use crate::traj::Method;
 
     fn reads_back(scene: &Scene) {
@@ -176,6 +177,41 @@ mod tests {
             scene.goal = goal;
             reads_back(&scene);
         }
+    }
+
+    #[test]
+    fn per_joint_and_jerk_limits_read_back_and_are_checked() {
+        let mut scene = builtin_scene("seed").expect("built in");
+        scene.trajectory.method = Method::TimeOptimal;
+        scene.trajectory.v_max = JointLimit::PerJoint(vec![1.0, 0.8, 1.2, 2.0, 2.0, 3.0]);
+        scene.trajectory.j_max = Some(JointLimit::Same(10.0));
+        reads_back(&scene);
+        let text = scene_toml(&scene).expect("encodes");
+        let error = |old: &str, new: &str| {
+            let edited = text.replacen(old, new, 1);
+            assert_ne!(edited, text, "{old}");
+            Scene::parse(&edited, "s.toml", None)
+                .expect_err(new)
+                .to_string()
+        };
+        let short = error(
+            "v_max = [1.0, 0.8, 1.2, 2.0, 2.0, 3.0]",
+            "v_max = [1.0, 0.8]",
+        );
+        assert!(
+            short.ends_with("trajectory.v_max: has 2 values, the robot has 6 joints"),
+            "{short}"
+        );
+        let zero = error("v_max = [1.0, 0.8,", "v_max = [1.0, 0.0,");
+        assert!(
+            zero.ends_with("trajectory.v_max: joint 2: must be > 0, got 0"),
+            "{zero}"
+        );
+        let jerky = error("method = \"time-optimal\"", "method = \"min-jerk\"");
+        assert!(
+            jerky.ends_with("trajectory.j_max: limits jerk only with method = \"time-optimal\""),
+            "{jerky}"
+        );
     }
 
     #[test]

@@ -31,10 +31,15 @@ pub use cartesian::{
 pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
 pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, check_sample_count, sample_times};
-pub use proof::{Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven};
+pub use proof::{
+    Retiming, Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven,
+};
 pub use quaternion::{Squad, slerp};
 pub use retime::{PhasePoint, RetimeLimits, RetimeOptions, Retimed, retime};
-pub use timing::{MIN_SEGMENT_DURATION, Trapezoid, allocate_durations, time_scale};
+pub use timing::{
+    MIN_SEGMENT_DURATION, Trapezoid, allocate_durations, jerk_limited_min_jerk, time_scale,
+    time_scale_with_jerk,
+};
 
 /// Why a trajectory could not be built or sampled.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -155,6 +160,8 @@ pub enum Method {
     MinSnap,
     /// [`BSpline`], cubic: C2, velocity and acceleration prescribed at the ends.
     BSpline,
+    /// The min-jerk curve, retimed as fast as the joint limits allow ([`retime`]).
+    TimeOptimal,
 }
 
 spelled!(
@@ -163,20 +170,31 @@ spelled!(
     [
         MinJerk = "min-jerk",
         MinSnap = "min-snap",
-        BSpline = "b-spline"
+        BSpline = "b-spline",
+        TimeOptimal = "time-optimal"
     ]
 );
 
 impl Method {
-    /// Builds the trajectory through `waypoints` with this method and no joint limits.
+    /// The shape the method's trajectory follows: itself, or for time-optimal the min-jerk
+    /// curve that it retimes.
+    pub fn curve(self) -> Method {
+        match self {
+            Method::TimeOptimal => Method::MinJerk,
+            shape => shape,
+        }
+    }
+
+    /// Builds the curve ([`Method::curve`]) through `waypoints` with no joint limits; a
+    /// time-optimal trajectory is this curve passed to [`retime`].
     pub fn build<W: AsRef<[f64]>>(
         self,
         waypoints: &[W],
         durations: &[f64],
         ends: &EndConditions,
     ) -> Result<PiecewisePoly, TrajError> {
-        match self {
-            Method::MinJerk => min_jerk(waypoints, durations, ends),
+        match self.curve() {
+            Method::MinJerk | Method::TimeOptimal => min_jerk(waypoints, durations, ends),
             Method::MinSnap => min_snap(waypoints, durations, ends, &MinSnapOptions::default()),
             Method::BSpline => {
                 BSpline::interpolate(waypoints, durations, ends, BSplineDegree::Cubic)?

@@ -7,8 +7,8 @@
 //! divided by that. Every instant of [0, T] is covered, so `Free` is a proof, not a sample.
 
 use super::{
-    EndConditions, MIN_SEGMENT_DURATION, Method, PiecewisePoly, TrajError, allocate_durations,
-    time_scale,
+    EndConditions, MIN_SEGMENT_DURATION, Method, PiecewisePoly, RetimeLimits, RetimeOptions,
+    TrajError, allocate_durations, jerk_limited_min_jerk, retime, time_scale, time_scale_with_jerk,
 };
 use crate::collision::{CollisionWorld, Contact, EdgeScratch, EdgeVerdict};
 
@@ -75,16 +75,34 @@ pub struct SmoothingOptions {
     /// Per-joint speed and acceleration limits (rad/s, rad/s²).
     pub v_max: Vec<f64>,
     pub a_max: Vec<f64>,
+    /// Time-optimal only: per-joint jerk limits (rad/s³).
+    pub j_max: Option<Vec<f64>>,
     /// Rounds of waypoint insertion before falling back to stopping at each waypoint.
     pub max_rounds: usize,
+}
+
+/// What the time-optimal method did to the smooth curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Retiming {
+    /// The duration the curve's method alone gives (trapezoidal segment times, one uniform
+    /// scaling to the limits).
+    pub duration_before: f64,
+    /// Without a jerk limit, the proven curve that the trajectory retimes exactly (same
+    /// configurations, new time law). With one, `None`: the trajectory is itself a proven
+    /// min-jerk curve, on the waypoint times of the retimed curve, scaled to v, a and j.
+    pub curve: Option<PiecewisePoly>,
 }
 
 /// A proven trajectory and what it took.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Smoothed {
     pub trajectory: PiecewisePoly,
+    /// Time from each waypoint to the next along `trajectory`.
+    pub durations: Vec<f64>,
     /// The method that built it: the one asked for, or min-jerk where a min-snap QP stalled.
     pub method: Method,
+    /// Time-optimal: the duration before retiming, and the curve retimed.
+    pub retiming: Option<Retiming>,
     /// The waypoints it passes through (the input plus inserted path points).
     pub waypoints: Vec<Vec<f64>>,
     pub inserted: usize,
@@ -97,7 +115,8 @@ pub struct Smoothed {
 
 /// Smooths a proven polyline into a trajectory that is itself proven free: build, time-scale
 /// to the limits, prove; where a piece collides, insert the midpoint of its straight segment
-/// (a point of the proven path) and solve again.
+/// (a point of the proven path) and solve again. Time-optimal retimes the proven curve (or,
+/// with a jerk limit, builds and proves the curve on retimed segment times, see [`Retiming`]).
 pub fn smooth_proven(
     world: &CollisionWorld,
     polyline: &[Vec<f64>],
@@ -108,8 +127,17 @@ pub fn smooth_proven(
     let mut inserted = 0;
     let mut rounds = options.max_rounds;
     let mut method = options.method;
+    let j_max = match (method, &options.j_max) {
+        (Method::TimeOptimal, j_max) => j_max.as_deref(),
+        (_, None) => None,
+        (_, Some(_)) => return Err(TrajError::Unsupported("only time-optimal limits jerk")),
+    };
+    let retime_limits = RetimeLimits {
+        v_max: options.v_max.clone(),
+        a_max: options.a_max.clone(),
+    };
     for round in 0..=options.max_rounds {
-        let durations = allocate_durations(
+        let mut durations = allocate_durations(
             &waypoints,
             &options.v_max,
             &options.a_max,
@@ -135,13 +163,23 @@ pub fn smooth_proven(
             }
             Err(e) => return Err(e),
         };
-        let (trajectory, _) = time_scale(&built, &options.v_max, &options.a_max)?;
+        let (mut trajectory, k) = time_scale(&built, &options.v_max, &options.a_max)?;
+        let duration_before = trajectory.duration();
+        durations.iter_mut().for_each(|h| *h *= k);
+        if let Some(j_max) = j_max {
+            (trajectory, durations) =
+                jerk_limited_min_jerk(&waypoints, &trajectory, &retime_limits, j_max)?;
+        }
         let proof = prove_trajectory(world, &trajectory);
         checks += proof.checks;
         let Some((piece, _, _)) = proof.blocked else {
+            let (trajectory, durations, retiming) =
+                finish(trajectory, durations, options, j_max, duration_before)?;
             return Ok(Smoothed {
                 trajectory,
+                durations,
                 method,
+                retiming,
                 waypoints,
                 inserted,
                 rounds: round,
@@ -159,7 +197,7 @@ pub fn smooth_proven(
         waypoints.insert(segment + 1, mid);
         inserted += 1;
     }
-    let trajectory = stop_at_each(&waypoints, options)?;
+    let (trajectory, durations) = stop_at_each(&waypoints, options, j_max)?;
     // Each piece is a rest-to-rest min-jerk move along one straight segment (monotone in the
     // segment's parameter), so its configurations are exactly the segment's and the edge
     // proof covers it. The cover in time would bound the speed by its peak (15/8 of the
@@ -176,9 +214,18 @@ pub fn smooth_proven(
             ));
         }
     }
+    let stopping = trajectory.duration();
+    let (trajectory, durations, retiming) =
+        finish(trajectory, durations, options, j_max, stopping)?;
     Ok(Smoothed {
         trajectory,
-        method: Method::MinJerk,
+        durations,
+        method: if options.method == Method::TimeOptimal {
+            Method::TimeOptimal
+        } else {
+            Method::MinJerk
+        },
+        retiming,
         waypoints,
         inserted,
         rounds,
@@ -241,11 +288,48 @@ fn segment_of_piece(traj: &PiecewisePoly, durations: &[f64], piece: usize) -> us
     durations.len() - 1
 }
 
-/// Rest-to-rest min-jerk on each straight segment: the curve never leaves the polyline.
+/// A proven trajectory made time-optimal where asked: without a jerk limit, retimed (the
+/// same configurations, so the proof holds); with one, it already is the jerk-limited curve.
+/// Returns the trajectory, its waypoint durations and what retiming did.
+fn finish(
+    trajectory: PiecewisePoly,
+    durations: Vec<f64>,
+    options: &SmoothingOptions,
+    j_max: Option<&[f64]>,
+    duration_before: f64,
+) -> Result<(PiecewisePoly, Vec<f64>, Option<Retiming>), TrajError> {
+    if options.method != Method::TimeOptimal {
+        return Ok((trajectory, durations, None));
+    }
+    if j_max.is_some() {
+        let retiming = Retiming {
+            duration_before,
+            curve: None,
+        };
+        return Ok((trajectory, durations, Some(retiming)));
+    }
+    let limits = RetimeLimits {
+        v_max: options.v_max.clone(),
+        a_max: options.a_max.clone(),
+    };
+    let retimed = retime(&trajectory, &limits, &RetimeOptions::default())?;
+    // The curve has one break per waypoint, except a stopping one, which has one per segment
+    // too: its waypoint times are the retimed breaks.
+    let durations = retimed.break_durations();
+    let retiming = Retiming {
+        duration_before,
+        curve: Some(trajectory),
+    };
+    Ok((retimed.trajectory, durations, Some(retiming)))
+}
+
+/// Rest-to-rest min-jerk on each straight segment, each scaled to the limits (jerk too when
+/// given): the curve never leaves the polyline. Returns it and its segment durations.
 fn stop_at_each(
     waypoints: &[Vec<f64>],
     options: &SmoothingOptions,
-) -> Result<PiecewisePoly, TrajError> {
+    j_max: Option<&[f64]>,
+) -> Result<(PiecewisePoly, Vec<f64>), TrajError> {
     let durations = allocate_durations(
         waypoints,
         &options.v_max,
@@ -255,9 +339,10 @@ fn stop_at_each(
     let mut pieces = Vec::new();
     for (pair, h) in waypoints.windows(2).zip(&durations) {
         let single = Method::MinJerk.build(pair, &[*h], &EndConditions::default())?;
-        pieces.push(time_scale(&single, &options.v_max, &options.a_max)?.0);
+        pieces.push(time_scale_with_jerk(&single, &options.v_max, &options.a_max, j_max)?.0);
     }
-    PiecewisePoly::concatenate(&pieces)
+    let durations = pieces.iter().map(PiecewisePoly::duration).collect();
+    Ok((PiecewisePoly::concatenate(&pieces)?, durations))
 }
 
 #[cfg(test)]

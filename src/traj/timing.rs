@@ -1,6 +1,10 @@
-//! Time allocation (durations from velocity and acceleration limits) and uniform time scaling.
+//! Time allocation (durations from velocity and acceleration limits), uniform time scaling,
+//! and the jerk-limited timing built on retiming.
 
-use super::{PiecewisePoly, TrajError, check_finite, check_positive, validate};
+use super::{
+    EndConditions, PiecewisePoly, RetimeLimits, RetimeOptions, TrajError, check_finite,
+    check_positive, min_jerk, retime, validate,
+};
 
 /// A rest-to-rest trapezoidal (or, for short moves, triangular) velocity profile.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -94,14 +98,58 @@ pub fn time_scale(
     v_max: &[f64],
     a_max: &[f64],
 ) -> Result<(PiecewisePoly, f64), TrajError> {
+    time_scale_with_jerk(traj, v_max, a_max, None)
+}
+
+/// [`time_scale`] that also keeps |jerk| <= `j_max` (jerks scale by 1/k³) when given.
+pub fn time_scale_with_jerk(
+    traj: &PiecewisePoly,
+    v_max: &[f64],
+    a_max: &[f64],
+    j_max: Option<&[f64]>,
+) -> Result<(PiecewisePoly, f64), TrajError> {
     check_limits(v_max, a_max, traj.dof())?;
+    if let Some(j_max) = j_max {
+        check_finite("j_max", j_max, traj.dof())?;
+        check_positive("j_max", j_max)?;
+    }
     let (vb, ab) = (traj.derivative_bound(1), traj.derivative_bound(2));
+    let jb = j_max.map(|_| traj.derivative_bound(3));
     let k = (0..traj.dof())
-        .map(|j| (vb[j] / v_max[j]).max((ab[j] / a_max[j]).sqrt()))
+        .map(|j| {
+            let jerk = match (&jb, j_max) {
+                (Some(jb), Some(j_max)) => (jb[j] / j_max[j]).cbrt(),
+                _ => 0.0,
+            };
+            (vb[j] / v_max[j]).max((ab[j] / a_max[j]).sqrt()).max(jerk)
+        })
         .fold(1.0, f64::max);
     // The bound is met with equality at k; a hair more keeps rounding on the safe side.
     let k = if k > 1.0 { k * (1.0 + 1e-12) } else { k };
     Ok((traj.stretched(k), k))
+}
+
+/// A jerk-limited timing of the min-jerk curve through `waypoints`: `curve` (any curve
+/// through them, one piece per segment) retimed under v and a ([`retime`]), its waypoint times
+/// given to a new min-jerk curve, and that scaled uniformly until v, a and j hold at every
+/// instant. Not the jerk-limited optimum (that problem is not convex), but C4 and within all
+/// three limits everywhere; the curve is new, so a collision proof must be made for it.
+/// Returns it and its waypoint durations.
+pub fn jerk_limited_min_jerk<W: AsRef<[f64]>>(
+    waypoints: &[W],
+    curve: &PiecewisePoly,
+    limits: &RetimeLimits,
+    j_max: &[f64],
+) -> Result<(PiecewisePoly, Vec<f64>), TrajError> {
+    let retimed = retime(curve, limits, &RetimeOptions::default())?;
+    let durations: Vec<f64> = retimed
+        .break_durations()
+        .iter()
+        .map(|h| h.max(MIN_SEGMENT_DURATION))
+        .collect();
+    let shaped = min_jerk(waypoints, &durations, &EndConditions::default())?;
+    let (scaled, k) = time_scale_with_jerk(&shaped, &limits.v_max, &limits.a_max, Some(j_max))?;
+    Ok((scaled, durations.iter().map(|h| h * k).collect()))
 }
 
 fn check_limits(v_max: &[f64], a_max: &[f64], dof: usize) -> Result<(), TrajError> {

@@ -150,21 +150,15 @@ fn max_joint_step(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The smallest distance along the straight joint-space edge `a`..`b`, checked at most
+/// The smallest `distance` along the straight joint-space edge `a`..`b`, checked at most
 /// [`DENSE_STEP`] apart on every joint, with the configuration where it occurs.
-pub fn dense_edge(
-    robot: &Robot,
-    obstacles: &[Ball],
-    ignored: &[usize],
-    a: &[f64],
-    b: &[f64],
-) -> (f64, Vec<f64>) {
+pub fn dense_edge(distance: &dyn Fn(&[f64]) -> f64, a: &[f64], b: &[f64]) -> (f64, Vec<f64>) {
     let n = (max_joint_step(a, b) / DENSE_STEP).ceil().max(1.0) as usize;
     let mut best = (f64::INFINITY, a.to_vec());
     for i in 0..=n {
         let s = i as f64 / n as f64;
         let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect();
-        let d = min_distance(robot, obstacles, ignored, &q);
+        let d = distance(&q);
         if d < best.0 {
             best = (d, q);
         }
@@ -172,21 +166,19 @@ pub fn dense_edge(
     best
 }
 
-/// The smallest distance along a polyline, every edge checked densely.
-pub fn dense_path(robot: &Robot, obstacles: &[Ball], ignored: &[usize], path: &[Vec<f64>]) -> f64 {
+/// The smallest `distance` along a polyline, every edge checked densely.
+pub fn dense_path(distance: &dyn Fn(&[f64]) -> f64, path: &[Vec<f64>]) -> f64 {
     path.windows(2)
-        .map(|w| dense_edge(robot, obstacles, ignored, &w[0], &w[1]).0)
+        .map(|w| dense_edge(distance, &w[0], &w[1]).0)
         .fold(f64::INFINITY, f64::min)
 }
 
-/// The smallest distance along a trajectory, evaluated every `dt` (and at the end), and
+/// The smallest `distance` along a trajectory, evaluated every `dt` (and at the end), and
 /// between two evaluations further apart than [`DENSE_STEP`] on some joint at as many
 /// intermediate times as that takes. Returns the distance, the time of the minimum and the
 /// number of configurations checked.
 pub fn dense_trajectory(
-    robot: &Robot,
-    obstacles: &[Ball],
-    ignored: &[usize],
+    distance: &dyn Fn(&[f64]) -> f64,
     traj: &PiecewisePoly,
     dt: f64,
 ) -> (f64, f64, usize) {
@@ -196,7 +188,7 @@ pub fn dense_trajectory(
     let mut checked = 0usize;
     let mut check = |t: f64, q: &[f64], best: &mut (f64, f64)| {
         checked += 1;
-        let d = min_distance(robot, obstacles, ignored, q);
+        let d = distance(q);
         if d < best.0 {
             *best = (d, t);
         }

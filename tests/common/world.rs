@@ -9,9 +9,11 @@
 //! the clamp of [`super::closest_point`], and certified from below by the separating plane of
 //! the current pair through the support functions h(n) = max(n·a, n·b) + r |n⊥|.
 
+use armviz::collision::{Ball, WorldOptions};
+use armviz::robot::Robot;
 use nalgebra::Vector3;
 
-use super::Solid;
+use super::{Solid, min_distance, solids};
 
 /// Rim samples per circle: the sampled minimum is at most r (1 − cos(π / n)) ≈ 4e-8 m high.
 const RIM_SAMPLES: usize = 4096;
@@ -99,4 +101,75 @@ pub fn solids_at_least(s1: &Solid, s2: &Solid, threshold: f64) -> bool {
     let (lower, upper) =
         solid_distance_bracket(s1, s2, 1e-12, |lo, hi| lo >= threshold || hi < threshold);
     lower >= threshold || upper >= threshold
+}
+
+/// The pairs of cylinders on different frames that self-collision checks: every such pair
+/// not in `robot.allowed_pairs` when the robot lists them, else those at least `clearance`
+/// apart at q = 0 by the independent distance.
+pub fn independently_checked_pairs(robot: &Robot, clearance: f64) -> Vec<[usize; 2]> {
+    let home = solids(robot, &vec![0.0; robot.dof()]);
+    let n = robot.cylinders.len();
+    (0..n)
+        .flat_map(|a| (a + 1..n).map(move |b| [a, b]))
+        .filter(|&[a, b]| robot.cylinders[a].frame != robot.cylinders[b].frame)
+        .filter(|&[a, b]| match &robot.allowed_pairs {
+            Some(allowed) => !allowed.iter().any(|p| p == &[a, b] || p == &[b, a]),
+            None => solids_at_least(&home[a], &home[b], clearance),
+        })
+        .collect()
+}
+
+/// A whole world by the independent models: the balls, the floor (static cylinders stand
+/// on it and are not checked against it) and the checked self pairs.
+pub struct IndependentWorld<'a> {
+    pub robot: &'a Robot,
+    pub obstacles: &'a [Ball],
+    pub ignored: &'a [usize],
+    pub floor_z: Option<f64>,
+    pub pairs: Vec<[usize; 2]>,
+}
+
+impl<'a> IndependentWorld<'a> {
+    pub fn new(
+        robot: &'a Robot,
+        obstacles: &'a [Ball],
+        ignored: &'a [usize],
+        options: WorldOptions,
+        clearance: f64,
+    ) -> Self {
+        let pairs = if options.self_collision {
+            independently_checked_pairs(robot, clearance)
+        } else {
+            Vec::new()
+        };
+        Self {
+            robot,
+            obstacles,
+            ignored,
+            floor_z: options.floor,
+            pairs,
+        }
+    }
+
+    /// The smallest of the ball distance, the floor height and the self distance at `q`.
+    /// Below `threshold` exactly when one of them is (up to a 1e-12 m bracket); a self
+    /// distance is then an upper bound, and above `threshold` a lower bound, of the true one.
+    pub fn distance(&self, q: &[f64], threshold: f64) -> f64 {
+        let posed = solids(self.robot, q);
+        let mut best = min_distance(self.robot, self.obstacles, self.ignored, q);
+        if let Some(floor_z) = self.floor_z {
+            for (solid, cylinder) in posed.iter().zip(&self.robot.cylinders) {
+                if cylinder.frame != 0 {
+                    best = best.min(rim_floor_height(solid, floor_z));
+                }
+            }
+        }
+        for &[a, b] in &self.pairs {
+            let (lower, upper) = solid_distance_bracket(&posed[a], &posed[b], 1e-12, |lo, hi| {
+                lo >= threshold || hi < threshold
+            });
+            best = best.min(if lower >= threshold { lower } else { upper });
+        }
+        best
+    }
 }

@@ -8,7 +8,8 @@ use crate::app::jog::{Direction, JogFrame, reach, rpy_deg, stepped_pose};
 use crate::app::replay::{Mode, Replay};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone};
-use crate::collision::PairDistance;
+use crate::collision::CheckReport;
+use crate::robot::Robot;
 use crate::scene::Goal;
 
 pub struct Pendant {
@@ -152,7 +153,7 @@ impl Pendant {
         let report = model.check();
         let state = if report.collides() {
             Message::new(
-                format!("colliding: {}", pairs(&report.colliding)),
+                format!("colliding: {}", contacts(&report, &model.scene.robot)),
                 Tone::Bad,
             )
         } else {
@@ -196,12 +197,17 @@ impl Pendant {
 }
 
 /// Colliding pairs as the pendant names them.
-fn pairs(colliding: &[PairDistance]) -> String {
-    let named: Vec<String> = colliding
-        .iter()
-        .map(|c| format!("cylinder {} – obstacle #{}", c.cylinder, c.obstacle))
-        .collect();
-    named.join(", ")
+/// What the pose collides with, in one line: the first contact named in full (ball, floor or
+/// the arm's own pair), and how many more there are.
+fn contacts(report: &CheckReport, robot: &Robot) -> String {
+    let Some(first) = report.violations.first() else {
+        return String::new();
+    };
+    let first = first.describe(Some(robot), report.clearance);
+    match report.violations.len() - 1 {
+        0 => first,
+        more => format!("{first} (+{more} more)"),
+    }
 }
 
 /// Makes the pendant's pose the start; says so when the start now collides.
@@ -213,7 +219,7 @@ fn set_start(model: &mut Model) -> Option<Message> {
         Message::new(
             format!(
                 "start set, but it collides ({}): plans fail until it is moved",
-                pairs(&report.colliding)
+                contacts(&report, &model.scene.robot)
             ),
             Tone::Warn,
         )
@@ -235,7 +241,7 @@ fn set_goal(model: &mut Model) -> Option<Message> {
     if goal.collides() {
         said.push(format!(
             "goal set, but it collides ({})",
-            pairs(&goal.colliding)
+            contacts(&goal, &model.scene.robot)
         ));
     }
     if let Some(k) = former_target {

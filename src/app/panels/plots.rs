@@ -62,8 +62,8 @@ pub struct Plots {
 impl Plots {
     pub fn show(&mut self, ui: &mut Ui, model: &Model, replay: &Replay) {
         let limit = match self.quantity {
-            Quantity::Velocity => Some(model.scene.trajectory.v_max),
-            Quantity::Acceleration => Some(model.scene.trajectory.a_max),
+            Quantity::Velocity => Some(model.scene.trajectory.v_max.largest()),
+            Quantity::Acceleration => Some(model.scene.trajectory.a_max.largest()),
             _ => None,
         };
         ui.horizontal(|ui| {

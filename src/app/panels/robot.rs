@@ -7,6 +7,7 @@ use egui::{ComboBox, DragValue, Grid, RichText, TextEdit, Ui};
 
 use super::{ERROR_COLOR, fmt_num, named_button};
 use crate::app::state::Model;
+use crate::collision::{Uncovered, allowed_pairs, fit_cylinders_to_links, uncovered_links};
 use crate::robot::{Axis, Convention, Link, LinkCylinder, Robot, pose_from_rpy};
 use crate::scene::{BaseField, CylinderField, LinkField, RobotField, check_robot};
 
@@ -114,6 +115,10 @@ pub struct RobotEditor {
     base: [Cell; 6],
     links: Vec<[Cell; 6]>,
     cylinders: Vec<CylinderRow>,
+    /// The robot file's `allowed_pairs`; `None`: derived from q = 0.
+    allowed: Option<Vec<[usize; 2]>>,
+    /// The pair typed into the "allow" row.
+    new_pair: [usize; 2],
     problem: Option<Problem>,
 }
 
@@ -152,6 +157,8 @@ impl RobotEditor {
                     cells: [c.from, c.to, c.radius].map(|v| Cell::new(v, Unit::Metre)),
                 })
                 .collect(),
+            allowed: robot.allowed_pairs.clone(),
+            new_pair: [0, 1],
             problem: None,
         }
     }
@@ -161,6 +168,7 @@ impl RobotEditor {
             *self = Self::from_robot(&model.scene.robot, model.generation);
         }
         let flagged = self.problem.as_ref().and_then(|p| p.spot);
+        let holes = uncovered_links(&model.scene.robot);
         let mut changed = false;
         // The cell typed into this frame, for a problem between two cells.
         let mut edited = None;
@@ -207,7 +215,12 @@ impl RobotEditor {
                 }
                 ui.end_row();
                 for (i, row) in self.links.iter_mut().enumerate() {
-                    ui.label(format!("{}", i + 1));
+                    match holes.iter().find(|h| h.link == i + 1) {
+                        Some(hole) => ui
+                            .colored_label(ERROR_COLOR, format!("⚠{}", i + 1))
+                            .on_hover_text(hole.describe()),
+                        None => ui.label(format!("{}", i + 1)),
+                    };
                     for ((field, label, _, _), cell) in LINK_FIELDS.iter().zip(row.iter_mut()) {
                         let name = format!("joint {} {label}", i + 1);
                         let spot = Spot::Link(i, *field);
@@ -262,6 +275,13 @@ impl RobotEditor {
             });
         if let Some(i) = remove {
             self.cylinders.remove(i);
+            // Listed pairs follow the renumbering; those with the removed cylinder go.
+            if let Some(list) = &mut self.allowed {
+                list.retain(|p| !p.contains(&i));
+                for p in list.iter_mut().flatten() {
+                    *p -= usize::from(*p > i);
+                }
+            }
             changed = true;
         }
         if ui.button("Add cylinder").clicked() {
@@ -273,6 +293,9 @@ impl RobotEditor {
             changed = true;
         }
 
+        changed |= self.show_allowed_pairs(ui, model);
+        changed |= self.show_coverage(ui, model, &holes);
+
         if changed {
             self.problem = self.apply(model, edited).err();
         }
@@ -282,6 +305,100 @@ impl RobotEditor {
                 format!("{} (the last valid robot is kept)", problem.message),
             );
         }
+    }
+
+    /// The pairs never checked for self-collision, removable, and a row to allow one more;
+    /// an edit turns a derived list into a listed one. True when the list changed.
+    fn show_allowed_pairs(&mut self, ui: &mut Ui, model: &Model) -> bool {
+        let before = self.allowed.clone();
+        ui.add_space(4.0);
+        ui.label(RichText::new("Self-collision: pairs never checked").strong());
+        if !model.scene.world.self_collision {
+            ui.label("Self-collision is off in this scene ([world] self_collision = false).");
+        }
+        let derived = self.allowed.is_none();
+        let shown = match &self.allowed {
+            Some(list) => list.clone(),
+            None => allowed_pairs(&model.scene.robot, model.scene.clearance),
+        };
+        ui.label(if derived {
+            "Derived: the pairs closer than the clearance at q = 0."
+        } else {
+            "Listed in the robot file (allowed_pairs)."
+        });
+        let frame_of = |c: usize| self.cylinders.get(c).map(|row| row.frame);
+        let mut list = None;
+        ui.horizontal_wrapped(|ui| {
+            for (k, &[a, b]) in shown.iter().enumerate() {
+                let tip = match (frame_of(a), frame_of(b)) {
+                    (Some(fa), Some(fb)) => {
+                        format!("cylinder {a} (frame {fa}), cylinder {b} (frame {fb})")
+                    }
+                    _ => "a cylinder that no longer exists".to_string(),
+                };
+                ui.label(format!("{a}–{b}")).on_hover_text(tip);
+                if named_button(ui, "×", &format!("check pair {a} {b}")).clicked() {
+                    let mut rest = shown.clone();
+                    rest.remove(k);
+                    list = Some(rest);
+                }
+            }
+        });
+        let count = self.cylinders.len();
+        ui.horizontal(|ui| {
+            for (k, name) in ["first", "second"].into_iter().enumerate() {
+                ui.add(DragValue::new(&mut self.new_pair[k]).range(0..=count.saturating_sub(1)))
+                    .accessible_name(format!("allowed pair {name} cylinder"));
+            }
+            let [a, b] = self.new_pair;
+            let known = shown.iter().any(|p| p == &[a, b] || p == &[b, a]);
+            if ui
+                .add_enabled(a != b && !known, egui::Button::new("Allow pair"))
+                .on_hover_text("Never check these two cylinders against each other")
+                .clicked()
+            {
+                let mut more = shown.clone();
+                more.push([a.min(b), a.max(b)]);
+                more.sort_unstable();
+                list = Some(more);
+            }
+            if !derived && ui.button("Derive from q = 0").clicked() {
+                self.allowed = None;
+            }
+        });
+        if let Some(list) = list {
+            self.allowed = Some(list);
+        }
+        self.allowed != before
+    }
+
+    /// Flags links whose bone leaves every cylinder, with the action that stretches the
+    /// cylinders along them. True when the cylinders changed.
+    fn show_coverage(&mut self, ui: &mut Ui, model: &Model, holes: &[Uncovered]) -> bool {
+        if holes.is_empty() {
+            return false;
+        }
+        for hole in holes {
+            ui.colored_label(
+                ERROR_COLOR,
+                format!("⚠ {}: not in the collision model", hole.describe()),
+            );
+        }
+        if !ui
+            .button("Fit cylinders to links")
+            .on_hover_text(
+                "Stretch each cylinder that runs along an uncovered link to the link's ends",
+            )
+            .clicked()
+        {
+            return false;
+        }
+        let mut robot = model.scene.robot.clone();
+        fit_cylinders_to_links(&mut robot);
+        for (row, c) in self.cylinders.iter_mut().zip(&robot.cylinders) {
+            row.cells = [c.from, c.to, c.radius].map(|v| Cell::new(v, Unit::Metre));
+        }
+        true
     }
 
     /// Builds the robot from the cells and installs it if the scene file rules accept it.
@@ -330,8 +447,7 @@ impl RobotEditor {
             base: pose_from_rpy([base[0], base[1], base[2]], [base[3], base[4], base[5]]),
             links,
             cylinders,
-            // The pairs are edited as a list of their own; cell edits keep them.
-            allowed_pairs: model.scene.robot.allowed_pairs.clone(),
+            allowed_pairs: self.allowed.clone(),
         };
         check_robot(&robot).map_err(|e| Problem {
             spot: self.spot_of(e.field, edited),

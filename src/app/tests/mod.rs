@@ -9,7 +9,7 @@ use egui_kittest::{Harness, SnapshotOptions};
 
 use super::replay::Mode;
 use super::{ArmvizApp, Startup};
-use crate::scene::{Goal, Scene, builtin_scene};
+use crate::scene::{Goal, JointLimit, Scene, builtin_scene};
 use scratch::scratch;
 
 mod honesty;
@@ -224,7 +224,7 @@ fn open_save_open_round_trips_a_scene() {
     h.get_by_label("Add obstacle").click();
     h.state_mut().model.edit(|s| {
         s.planner.kp = 2.25;
-        s.trajectory.v_max = 0.8;
+        s.trajectory.v_max = JointLimit::Same(0.8);
     });
     h.run();
     let edited = h.state().model.scene.clone();

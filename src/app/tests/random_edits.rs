@@ -125,8 +125,16 @@ fn settings() -> Vec<Drag> {
         drag("Clearance (mm)", |s: &Scene| s.clearance * 1e3, false),
         drag("Seed", |s: &Scene| s.planner.seed as f64, true),
         drag("Range (°)", |s: &Scene| s.planner.range.to_degrees(), false),
-        drag("v max (rad/s)", |s: &Scene| s.trajectory.v_max, false),
-        drag("a max (rad/s²)", |s: &Scene| s.trajectory.a_max, false),
+        drag(
+            "v max (rad/s)",
+            |s: &Scene| s.trajectory.v_max.largest(),
+            false,
+        ),
+        drag(
+            "a max (rad/s²)",
+            |s: &Scene| s.trajectory.a_max.largest(),
+            false,
+        ),
         drag("dt (ms)", |s: &Scene| s.trajectory.dt * 1e3, false),
     ]
 }

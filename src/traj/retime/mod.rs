@@ -1,5 +1,5 @@
-//! Time-optimal retiming of a curve under per-joint velocity, acceleration and, optionally,
-//! jerk limits: TOPP-RA (Pham & Pham, 2018) on a grid of the path parameter.
+//! Time-optimal retiming of a curve under per-joint velocity and acceleration limits:
+//! TOPP-RA (Pham & Pham, 2018) on a grid of the path parameter.
 //!
 //! The path is the given curve with its own time as parameter, q(u) for u in [0, T_curve];
 //! the result runs through exactly the same configurations with a new time law u(t), u̇ >= 0,
@@ -9,24 +9,24 @@
 //! two per curve piece, every piece break a grid point, so each interval lies inside one
 //! polynomial) and the control: ü = w is constant on each interval. Within the class of such
 //! time laws the result is the time-optimal one (TOPP-RA: backward pass of controllable sets
-//! of x = u̇², greedy forward pass).
+//! of x = u̇², greedy forward pass; see `topp`).
 //!
-//! **Exact:** with w constant, x(u) = x_i + 2 w (u - u_i) is linear on the interval and the
-//! joint velocity q'(u) u̇ and acceleration q'(u) w + q''(u) x(u) are explicit functions of u.
-//! Each interval's constraints bound them over the whole interval, not at its ends only: with
-//! Bernstein enclosures q' in [m1 ± r1], q'' in [m2 ± r2] of the interval,
-//! `|q'| u̇ <= max|q'| √max(x_i, x_i+1)` and `|q' w + q'' x| <= |m1 w + m2 x| + r1 |w| + r2 x`,
-//! the right side convex in u and so largest at an end. Both are linear in (x_i, w_i), so
-//! each stage is a two-variable LP; it is solved exactly (Newton steps on the convex
-//! piecewise-linear feasibility function in x end on a vertex; given x, the LP is an interval
-//! of w). Hence |q̇| <= v_max and |q̈| <= a_max hold at every instant, between grid points too,
-//! with a relative margin of 1e-6 against rounding. The output is exact as well: on each
-//! interval u(t) is quadratic, so q(u(t)) is a polynomial of degree 2d in normalised time,
-//! built by polynomial composition.
+//! **Exact:** with w constant, x(u) = x_i + 2 w (u - u_i) is linear on the interval, and the
+//! joint acceleration q' w + q'' x(u) and squared velocity q'² x(u) are explicit functions of
+//! u. A function exceeds the larger of its end values by at most Δ²/8 times the largest
+//! |second derivative| on the interval; with guaranteed (Bernstein) bounds of |q^(k)| on each
+//! interval that excess is linear in (x_i, |w_i|), so each stage's constraints, end values
+//! plus excess, are linear and bound the limits over the whole interval, not at its ends only.
+//! Each stage is a two-variable LP, solved exactly (Newton steps on the convex piecewise-linear
+//! feasibility function in x end on a vertex; given x, the LP is an interval of w). Hence
+//! |q̇| <= v_max and |q̈| <= a_max hold at every instant, between grid points too, with a
+//! relative margin of 1e-6 against rounding. The output is exact as well: on each interval
+//! u(t) is quadratic, so q(u(t)) is a polynomial of degree 2d in normalised time, built by
+//! polynomial composition.
 //!
-//! **Cost of the discretisation:** the enclosure widths (r ~ |q''| Δ / 2) and the constant
-//! control lose O(Δ): at the default 1000 intervals the duration is within 0.5% of a
-//! brute-force phase-plane optimum and of the closed-form trapezoid on straight segments (see
+//! **Cost of the discretisation:** the excess terms (∝ Δ²) and the constant control lose
+//! O(Δ): at the default 1000 intervals the duration is within 0.5% of a brute-force
+//! phase-plane optimum and of the closed-form trapezoid on straight segments (see
 //! tests/retime.rs). At the curve's rests (q' = 0, e.g. the ends of a min-jerk curve) the
 //! optimal u̇ is unbounded while the grid's is finite; the loss there is a few times the
 //! time of the first and last interval, a fraction of a millisecond.
@@ -35,11 +35,12 @@
 //! rest any value gives q̇ = 0). Where the curve's velocity jumps (not C1) the path stops
 //! (x = 0); pieces where no joint moves take no time.
 //!
-//! **Jerk:** see [`jerk`]'s header.
+//! **Jerk** is not limited here: the accelerations jump at grid points. A jerk-limited
+//! trajectory is built by the smoothing instead (`proof.rs`): these waypoint times, given to a
+//! new min-jerk curve that is scaled to the jerk limit and proven again.
 
 mod compose;
 mod grid;
-mod jerk;
 mod law;
 mod topp;
 
@@ -54,8 +55,6 @@ pub struct RetimeLimits {
     pub v_max: Vec<f64>,
     /// rad/s².
     pub a_max: Vec<f64>,
-    /// rad/s³; `None` leaves jerk free, and accelerations jump at grid points.
-    pub j_max: Option<Vec<f64>>,
 }
 
 /// How finely to discretise, and the path speed at the ends.
@@ -92,17 +91,14 @@ pub struct PhasePoint {
 pub struct Retimed {
     /// q(u(t)), exact: one piece per time-law piece, degree = curve degree × law degree.
     pub trajectory: PiecewisePoly,
-    /// u(t) as a one-joint trajectory (degree 2; 3 with a jerk limit).
+    /// u(t) as a one-joint trajectory of degree 2.
     pub time_law: PiecewisePoly,
-    /// The time law at its knots: the grid points without a jerk limit (both ends of a
-    /// stationary piece at the same time), the filtered law's knots with one.
+    /// The time law at the grid points (both ends of a stationary piece at the same time).
     pub knots: Vec<PhasePoint>,
     /// The curve's duration T_curve.
     pub duration_before: f64,
     /// The new time of each of the curve's breaks (`curve.breaks()`), from 0 to the duration.
     pub break_times: Vec<f64>,
-    /// With a jerk limit: the width of the smoothing window, s.
-    pub jerk_window: Option<f64>,
 }
 
 impl Retimed {
@@ -152,10 +148,7 @@ pub fn retime(
     options: &RetimeOptions,
 ) -> Result<Retimed, TrajError> {
     let dof = curve.dof();
-    for (what, v) in [("v_max", &limits.v_max), ("a_max", &limits.a_max)]
-        .into_iter()
-        .chain(limits.j_max.as_ref().map(|j| ("j_max", j)))
-    {
+    for (what, v) in [("v_max", &limits.v_max), ("a_max", &limits.a_max)] {
         check_finite(what, v, dof)?;
         check_positive(what, v)?;
     }
@@ -189,17 +182,12 @@ pub fn retime(
     let solver_limits = SolverLimits {
         v: &limits.v_max,
         a: &limits.a_max,
-        j: limits.j_max.as_deref(),
     };
-    if limits.j_max.is_some() {
-        return jerk::retime(curve, &grid, &solver_limits, options);
-    }
     let (x_start, x_end) = (
         options.start_path_velocity.powi(2),
         options.end_path_velocity.powi(2),
     );
-    let scale = vec![1.0; grid.intervals.len()];
-    let x = topp::solve(&grid, &solver_limits, &scale, x_start, x_end)?;
+    let x = topp::solve(&grid, &solver_limits, x_start, x_end)?;
     let (pieces, times) = law::quadratic_law(&grid, &x)?;
     let (trajectory, time_law) = law::assemble(curve, &pieces)?;
     let knots = (0..x.len())
@@ -215,6 +203,5 @@ pub fn retime(
         knots,
         duration_before: curve.duration(),
         break_times: grid.break_points.iter().map(|&k| times[k]).collect(),
-        jerk_window: None,
     })
 }

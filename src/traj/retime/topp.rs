@@ -24,19 +24,16 @@ pub(super) const LIMIT_MARGIN: f64 = 1.0 - 1e-6;
 /// most a few dozen).
 const NEWTON_STEPS: usize = 200;
 
-/// The joint limits as given (the margin and per-interval scales are applied here).
+/// The joint limits as given (the margin is applied here).
 pub(super) struct SolverLimits<'a> {
     pub v: &'a [f64],
     pub a: &'a [f64],
-    /// With a jerk limit, the jerk of the path's own shape, |q'''| u̇³, is capped too.
-    pub j: Option<&'a [f64]>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Kind {
     Velocity,
     Acceleration,
-    Jerk,
 }
 
 /// Which limit of which joint a bound comes from, for error messages.
@@ -88,15 +85,15 @@ struct Stage {
 
 impl Stage {
     /// The constraints of interval i (module header) and x_{i+1} in `next`.
-    fn fill(&mut self, grid: &Grid, i: usize, limits: &SolverLimits, scale: f64, next: [f64; 2]) {
+    fn fill(&mut self, grid: &Grid, i: usize, limits: &SolverLimits, next: [f64; 2]) {
         self.lower.clear();
         self.upper.clear();
         let len = grid.intervals[i].len;
         let excess = len * len / 8.0;
         for j in 0..grid.dof {
             let JointSpan { d1, d2, bound: b } = *grid.span(i, j);
-            let a = limits.a[j] * LIMIT_MARGIN * scale;
-            let v = limits.v[j] * LIMIT_MARGIN * scale;
+            let a = limits.a[j] * LIMIT_MARGIN;
+            let v = limits.v[j] * LIMIT_MARGIN;
             let accel = Source::Limit(Why {
                 kind: Kind::Acceleration,
                 joint: j,
@@ -262,17 +259,15 @@ impl Stage {
     }
 }
 
-/// The time-optimal x = u̇² at every grid point for the given boundary values, with every
-/// limit of interval i scaled by `scale[i]` (1 for the plain optimum).
+/// The time-optimal x = u̇² at every grid point for the given boundary values.
 pub(super) fn solve(
     grid: &Grid,
     limits: &SolverLimits,
-    scale: &[f64],
     x_start: f64,
     x_end: f64,
 ) -> Result<Vec<f64>, TrajError> {
     let n = grid.intervals.len();
-    let caps = point_caps(grid, limits, scale);
+    let caps = point_caps(grid, limits);
     for (k, x, end) in [(0, x_start, "start"), (n, x_end, "end")] {
         if x > caps[k].x {
             let reason = format!("at the {end} path velocity {}", x.sqrt());
@@ -293,7 +288,7 @@ pub(super) fn solve(
             continue;
         }
         stage.x_hi = caps[i].x;
-        stage.fill(grid, i, limits, scale[i], sets[i + 1]);
+        stage.fill(grid, i, limits, sets[i + 1]);
         let resolve = |s: Source, next: Why| match s {
             Source::Limit(why) => why,
             Source::Next => next,
@@ -327,7 +322,7 @@ pub(super) fn solve(
             continue;
         }
         stage.x_hi = caps[i].x;
-        stage.fill(grid, i, limits, scale[i], sets[i + 1]);
+        stage.fill(grid, i, limits, sets[i + 1]);
         let (_, _, w, _) = stage.bounds(x[i]);
         x[i + 1] = (x[i] + 2.0 * grid.intervals[i].len * w)
             .min(hi)
@@ -338,10 +333,9 @@ pub(super) fn solve(
 }
 
 /// Upper bounds of x at each grid point: the velocity limits there, from both neighbouring
-/// intervals (q'² x + Δ²/8 (..) x <= v², the |w| term dropped); with a jerk limit, also
-/// |q'''| u̇³ <= j over both intervals (x being linear on each, its ends bound it); zero
-/// where the curve's velocity jumps.
-fn point_caps(grid: &Grid, limits: &SolverLimits, scale: &[f64]) -> Vec<Cap> {
+/// intervals (q'² x + Δ²/8 (..) x <= v², the |w| term dropped); zero where the curve's
+/// velocity jumps.
+fn point_caps(grid: &Grid, limits: &SolverLimits) -> Vec<Cap> {
     let n = grid.intervals.len();
     let free = Cap {
         x: f64::INFINITY,
@@ -358,20 +352,13 @@ fn point_caps(grid: &Grid, limits: &SolverLimits, scale: &[f64]) -> Vec<Cap> {
         let excess = iv.len * iv.len / 8.0;
         for joint in 0..grid.dof {
             let JointSpan { d1, bound: b, .. } = *grid.span(i, joint);
-            let v = limits.v[joint] * LIMIT_MARGIN * scale[i];
+            let v = limits.v[joint] * LIMIT_MARGIN;
             let curvature = excess * 2.0 * (b[1] * b[1] + b[0] * b[2]);
             for (end, k) in [(0, i), (1, i + 1)] {
                 let denominator = d1[end] * d1[end] + curvature;
                 if denominator > 0.0 {
                     caps[k].lower(v * v / denominator, Kind::Velocity, joint);
                 }
-            }
-            if let Some(j_max) = limits.j
-                && b[2] > 0.0
-            {
-                let x = (j_max[joint] * LIMIT_MARGIN * scale[i] / b[2]).powf(2.0 / 3.0);
-                caps[i].lower(x, Kind::Jerk, joint);
-                caps[i + 1].lower(x, Kind::Jerk, joint);
             }
         }
     }
@@ -388,7 +375,6 @@ fn infeasible(why: Why, limits: &SolverLimits, reason: String) -> TrajError {
     let limit = match why.kind {
         Kind::Velocity => format!("velocity limit {} rad/s", limits.v[j]),
         Kind::Acceleration => format!("acceleration limit {} rad/s²", limits.a[j]),
-        Kind::Jerk => format!("jerk limit {} rad/s³", limits.j.map_or(0.0, |l| l[j])),
     };
     TrajError::Infeasible {
         limit,
