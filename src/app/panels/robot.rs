@@ -217,7 +217,7 @@ impl RobotEditor {
                 for (i, row) in self.links.iter_mut().enumerate() {
                     match holes.iter().find(|h| h.link == i + 1) {
                         Some(hole) => ui
-                            .colored_label(ERROR_COLOR, format!("⚠{}", i + 1))
+                            .colored_label(ERROR_COLOR, format!("{}!", i + 1))
                             .on_hover_text(hole.describe()),
                         None => ui.label(format!("{}", i + 1)),
                     };
@@ -381,7 +381,7 @@ impl RobotEditor {
         for hole in holes {
             ui.colored_label(
                 ERROR_COLOR,
-                format!("⚠ {}: not in the collision model", hole.describe()),
+                format!("{}: not in the collision model", hole.describe()),
             );
         }
         if !ui

@@ -189,7 +189,11 @@ pub fn retime(
     );
     let x = topp::solve(&grid, &solver_limits, x_start, x_end)?;
     let (pieces, times) = law::quadratic_law(&grid, &x)?;
-    let (trajectory, time_law) = law::assemble(curve, &pieces)?;
+    let largest = |v: Vec<f64>| v.into_iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    let end_speed = largest(curve.derivative(curve.duration(), 1));
+    let ends_at_rest =
+        options.end_path_velocity == 0.0 && end_speed <= 1e-9 * largest(curve.derivative_bound(1));
+    let (trajectory, time_law) = law::assemble(curve, &pieces, ends_at_rest)?;
     let knots = (0..x.len())
         .map(|k| PhasePoint {
             t: times[k],
