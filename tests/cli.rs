@@ -372,3 +372,58 @@ fn bad_arguments_are_one_line_with_the_usage() {
     assert_eq!(help.code, Some(0));
     assert!(help.stdout.lines().count() > 5);
 }
+
+/// A scene without `[planner]` plans with rrt-connect (CONTRACT), the seed scene with the
+/// `rrt` it names.
+#[test]
+fn a_scene_without_a_planner_section_plans_with_rrt_connect() {
+    let seed = armviz::scene::builtin_scene_text("seed").expect("built in");
+    let start = seed.find("[planner]").expect("the seed names its planner");
+    let end = seed[start..].find("\n\n").map_or(seed.len(), |e| start + e);
+    let bare = format!("{}{}", &seed[..start], &seed[end..]);
+    let dir = scratch("default-planner");
+    let path = common::binary::write(&dir, "bare.toml", &bare);
+    for (scene, planner) in [
+        (path.as_str(), "rrt-connect"),
+        ("assets/scenes/seed.toml", "rrt"),
+    ] {
+        let out = armviz(&["plan", scene], "");
+        assert!(out.success(), "{scene}: {}", out.stderr);
+        let plan: serde_json::Value = serde_json::from_str(&out.stdout).expect("plan JSON");
+        assert_eq!(plan["stats"]["planner"], planner, "{scene}");
+    }
+}
+
+#[test]
+fn bench_reports_cost_per_check_and_edge_and_checks_its_arguments() {
+    let out = armviz(
+        &[
+            "bench",
+            "assets/scenes/seed.toml",
+            "--planners",
+            "rrt-connect",
+            "--queries",
+            "2",
+            "--balls-only",
+            "--json",
+        ],
+        "",
+    );
+    assert!(out.success(), "{}", out.stderr);
+    let rows = stdout_lines(&out);
+    assert_eq!(rows.len(), 1);
+    let row = &rows[0];
+    assert_eq!(row["planner"], "rrt-connect");
+    assert_eq!(row["success_rate"], 1.0);
+    for key in ["ns_per_check", "us_per_edge", "median_ms"] {
+        let v = row[key].as_f64().unwrap_or(f64::NAN);
+        assert!(v > 0.0 && v.is_finite(), "{key} = {v}");
+    }
+    let out = armviz(&["bench", "--threads", "0"], "");
+    assert_eq!(out.code, Some(2));
+    assert!(
+        out.stderr.contains("--threads must be at least 1"),
+        "{}",
+        out.stderr
+    );
+}

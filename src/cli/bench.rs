@@ -1,12 +1,15 @@
-//! `armviz bench`: every planner on every scene over many seeds, spread over the cores.
+//! `armviz bench`: every planner on every scene over many seeds, one query at a time unless
+//! `--threads` spreads them over cores (concurrent queries share caches and memory bandwidth,
+//! so their times are not those of a query alone).
 
 use std::path::PathBuf;
 
+use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::CliError;
-use crate::collision::CollisionWorld;
+use crate::collision::{CollisionWorld, WorldOptions};
 use crate::plan::{self, Algorithm, PlannerConfig};
 use crate::scene::{BUILTIN_SCENES, Scene, builtin_scene};
 
@@ -24,7 +27,31 @@ struct Row {
     median_path_length: f64,
     median_shortened_length: f64,
     checks_per_second: f64,
+    /// Search time per collision check (configuration checks, edges' included), ns.
+    ns_per_check: f64,
+    /// Search time per proven edge, µs.
     us_per_edge: f64,
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    scenes: Vec<PathBuf>,
+    /// Comma-separated planners (default: all three).
+    #[arg(long)]
+    planners: Option<String>,
+    /// Queries (seeds 1..=N) per scene and planner.
+    #[arg(long, default_value_t = 20)]
+    queries: usize,
+    /// Queries run at once, each on its own thread.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+    /// Plan with the seed's balls-only model (no floor, no self-collision), whatever the
+    /// scenes say: the model OMPL's harness knows.
+    #[arg(long)]
+    balls_only: bool,
+    /// JSON Lines instead of a table.
+    #[arg(long)]
+    json: bool,
 }
 
 struct Query {
@@ -75,13 +102,9 @@ fn run_query(
     }
 }
 
-pub fn bench(
-    scenes: &[PathBuf],
-    planners: Option<&str>,
-    queries: usize,
-    json: bool,
-) -> Result<(), CliError> {
-    let loaded: Vec<Scene> = if scenes.is_empty() {
+pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
+    let (scenes, queries) = (&args.scenes, args.queries);
+    let mut loaded: Vec<Scene> = if scenes.is_empty() {
         BUILTIN_SCENES
             .iter()
             .map(|(name, _)| builtin_scene(name).expect("built in"))
@@ -92,7 +115,12 @@ pub fn bench(
             .map(|p| Scene::load(p).map_err(|e| CliError::input(e.to_string())))
             .collect::<Result<_, _>>()?
     };
-    let algorithms: Vec<Algorithm> = match planners {
+    if args.balls_only {
+        for scene in &mut loaded {
+            scene.world = WorldOptions::BALLS_ONLY;
+        }
+    }
+    let algorithms: Vec<Algorithm> = match &args.planners {
         None => Algorithm::ALL.to_vec(),
         Some(list) => list
             .split(',')
@@ -106,6 +134,13 @@ pub fn bench(
     if queries == 0 {
         return Err(CliError::input("--queries must be at least 1"));
     }
+    if args.threads == 0 {
+        return Err(CliError::input("--threads must be at least 1"));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build()
+        .map_err(|e| CliError::job(format!("cannot start {} threads: {e}", args.threads)))?;
     let mut rows = Vec::new();
     for scene in &loaded {
         let goal = scene
@@ -113,10 +148,12 @@ pub fn bench(
             .map_err(|f| CliError::job(format!("{}: {}", scene.name, f.describe(scene))))?;
         let world = scene.collision_world();
         for &algorithm in &algorithms {
-            let results: Vec<Query> = (1..=queries as u64)
-                .into_par_iter()
-                .map(|seed| run_query(scene, &world, &goal, algorithm, seed))
-                .collect();
+            let results: Vec<Query> = pool.install(|| {
+                (1..=queries as u64)
+                    .into_par_iter()
+                    .map(|seed| run_query(scene, &world, &goal, algorithm, seed))
+                    .collect()
+            });
             let solved: Vec<&Query> = results.iter().filter(|q| q.solved).collect();
             let column = |f: &dyn Fn(&Query) -> f64, only_solved: bool| -> Vec<f64> {
                 if only_solved {
@@ -143,11 +180,12 @@ pub fn bench(
                     0.5,
                 ),
                 checks_per_second: total_checks as f64 / (total_ms / 1e3),
+                ns_per_check: total_ms * 1e6 / total_checks.max(1) as f64,
                 us_per_edge: total_ms * 1e3 / total_edges.max(1) as f64,
             });
         }
     }
-    if json {
+    if args.json {
         for row in &rows {
             println!(
                 "{}",
@@ -167,12 +205,12 @@ pub fn bench(
         "checks",
         "path",
         "short",
-        "checks/s",
+        "ns/check",
         "µs/edge"
     );
     for r in &rows {
         println!(
-            "{:<10} {:<12} {:>6.0}% {:>10.3} {:>10.3} {:>8.0} {:>9.0} {:>8.3} {:>8.3} {:>10.2e} {:>8.2}",
+            "{:<10} {:<12} {:>6.0}% {:>10.3} {:>10.3} {:>8.0} {:>9.0} {:>8.3} {:>8.3} {:>10.0} {:>8.2}",
             r.scene,
             r.planner,
             r.success_rate * 100.0,
@@ -182,7 +220,7 @@ pub fn bench(
             r.median_checks,
             r.median_path_length,
             r.median_shortened_length,
-            r.checks_per_second,
+            r.ns_per_check,
             r.us_per_edge
         );
     }

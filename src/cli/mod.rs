@@ -79,18 +79,7 @@ enum Command {
         scene: Option<PathBuf>,
     },
     /// Time every planner on scenes (default: the shipped ones) over many seeds.
-    Bench {
-        scenes: Vec<PathBuf>,
-        /// Comma-separated planners (default: all three).
-        #[arg(long)]
-        planners: Option<String>,
-        /// Queries (seeds 1..=N) per scene and planner.
-        #[arg(long, default_value_t = 20)]
-        queries: usize,
-        /// JSON Lines instead of a table.
-        #[arg(long)]
-        json: bool,
-    },
+    Bench(bench::BenchArgs),
     /// Render the scene headless to a PNG (the window's picture).
     Snapshot(snapshot::SnapshotArgs),
     /// Sample a trajectory request (joint waypoints or tool poses) as JSON.
@@ -121,12 +110,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Ik { scene }) => lines(LineCommand::Ik, scene),
         Some(Command::Check { scene }) => lines(LineCommand::Check, scene),
         Some(Command::Plan(args)) => plan::plan(&args),
-        Some(Command::Bench {
-            scenes,
-            planners,
-            queries,
-            json,
-        }) => bench::bench(&scenes, planners.as_deref(), queries, json),
+        Some(Command::Bench(args)) => bench::bench(&args),
         Some(Command::Snapshot(args)) => snapshot::snapshot(&args),
         Some(Command::Traj { request, scene }) => traj::traj(&request, scene.as_ref()),
         Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),

@@ -50,7 +50,9 @@ pub const MAX_ITERATIONS: u64 = 10_000_000;
 impl Default for PlannerConfig {
     fn default() -> Self {
         Self {
-            algorithm: Algorithm::Rrt,
+            // A scene that names no planner gets the one that solves the most (CONTRACT); the
+            // seed scene names the blog's `rrt` itself.
+            algorithm: Algorithm::RrtConnect,
             step: 0.2_f64.to_radians(),
             kp: 1.5,
             max_iterations: 15_000,
