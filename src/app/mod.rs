@@ -2,6 +2,7 @@
 //! callback drawing with `crate::render`; planning runs on worker threads; the panels edit the
 //! scene, replay the search and the trajectory, and jog the arm.
 
+mod clock;
 mod files;
 mod history;
 mod jog;
@@ -39,8 +40,18 @@ use crate::view::{SceneView, build_frame, default_camera};
 pub const NO_DISPLAY: &str =
     "no display: set DISPLAY or WAYLAND_DISPLAY, or render headless with `armviz snapshot`";
 
+/// Width of the buttons over the 3D view's top right corner, points.
+const VIEW_BUTTONS_WIDTH: f32 = 240.0;
+
+/// How often the window shows a running search's progress.
+const PROGRESS_EVERY: Duration = Duration::from_millis(50);
+
 /// How often unsaved changes are written to the autosave file.
 const AUTOSAVE_EVERY: Duration = Duration::from_secs(30);
+
+/// The longest frame gap the replay follows, seconds: a longer one (the window was hidden, the
+/// machine slept) is a pause, not a jump to the end.
+const MAX_REPLAY_STEP: f32 = 1.0;
 
 /// Opens the window on `scene` (read from `path`, if any). Without a path (the built-in seed)
 /// the scene is planned at once so the tree grows and the arm moves within seconds.
@@ -120,10 +131,16 @@ pub struct ArmvizApp {
     recover: Option<PathBuf>,
     /// Asking whether to drop unsaved changes, and for what.
     confirm: Option<Discard>,
+    /// Asking whether an export may replace the file that is there.
+    overwrite: Option<(panels::files::Export, PathBuf)>,
     quit_confirmed: bool,
     /// False when eframe gave no wgpu render state (the 3D view then says so).
     has_gpu: bool,
     title: String,
+    /// Fit the view in the next frame (its size is known only then).
+    fit_pending: bool,
+    clock: clock::FrameClock,
+    help_open: bool,
 }
 
 impl ArmvizApp {
@@ -175,9 +192,13 @@ impl ArmvizApp {
             autosaved: (Instant::now(), model.revision),
             recover,
             confirm: None,
+            overwrite: None,
             quit_confirmed: false,
             has_gpu,
             title: String::new(),
+            fit_pending: false,
+            clock: clock::FrameClock::default(),
+            help_open: false,
             model,
         };
         if !has_gpu {
@@ -201,6 +222,7 @@ impl ArmvizApp {
     fn plan_status(&self) -> Option<Message> {
         status::plan_line(
             self.worker.busy(),
+            self.worker.progress(),
             self.plan_note.as_ref(),
             self.model.plan.as_ref(),
             self.model.plan_outdated(),
@@ -272,8 +294,10 @@ impl ArmvizApp {
         self.model.plan = Some(view);
     }
 
+    /// Moves the replay on by the time since the last frame, so its speed holds at any frame
+    /// rate (egui's `stable_dt` is that time while frames are requested back to back).
     fn animate(&mut self, ctx: &egui::Context) {
-        let dt = f64::from(ctx.input(|i| i.stable_dt).min(0.1));
+        let dt = f64::from(ctx.input(|i| i.stable_dt).min(MAX_REPLAY_STEP));
         let plan = self.model.plan.as_ref();
         let iterations = plan.and_then(|p| p.log()).map_or(0, |l| l.iterations());
         let duration = plan.and_then(|p| p.duration());
@@ -309,6 +333,7 @@ impl ArmvizApp {
         self.replay = Default::default();
         self.live.last_ms = None;
         self.plan_note = None;
+        self.fit_pending = true;
     }
 
     /// Carries out `discard` now, or asks first when the scene has unsaved changes.
@@ -335,7 +360,7 @@ impl ArmvizApp {
 
     /// A modal dialog is up: the keys of the window wait.
     fn modal_open(&self) -> bool {
-        self.confirm.is_some() || self.recover.is_some()
+        self.confirm.is_some() || self.recover.is_some() || self.overwrite.is_some()
     }
 
     fn undo(&mut self) {
@@ -365,6 +390,9 @@ impl ArmvizApp {
         if shortcut(Modifiers::COMMAND, Key::O) {
             panels::files::open(self, ctx);
         }
+        if shortcut(Modifiers::NONE, Key::F1) {
+            self.help_open = !self.help_open;
+        }
         if ctx.text_edit_focused() {
             return;
         }
@@ -378,6 +406,9 @@ impl ArmvizApp {
         }
         if shortcut(Modifiers::NONE, Key::Delete) {
             self.model.remove_selected();
+        }
+        if shortcut(Modifiers::NONE, Key::F) || shortcut(Modifiers::NONE, Key::Home) {
+            self.fit_pending = true;
         }
     }
 
@@ -417,10 +448,28 @@ impl ArmvizApp {
         })
     }
 
+    /// Frames the arm (at the pendant's pose, the start and the pose shown) and the obstacles
+    /// in a viewport of `size` points.
+    fn fit_view(&mut self, size: egui::Vec2) {
+        let timeline = self
+            .model
+            .plan
+            .as_ref()
+            .map(|p| p.timeline())
+            .unwrap_or_default();
+        let shown = timeline.show(self.replay.moment(), &self.model.q).q;
+        let poses: [&[f64]; 3] = [&shown, &self.model.q, &self.model.scene.start];
+        let (center, balls) = viewport::framed(&self.model, &poses);
+        self.viewport.fit(center, &balls, size);
+    }
+
     fn viewport_ui(&mut self, ui: &mut Ui) {
         let (rect, interaction) = self.viewport.interact(ui, &mut self.model);
         if interaction.moved || interaction.released {
             self.live_replan(interaction.released);
+        }
+        if std::mem::take(&mut self.fit_pending) || interaction.fit {
+            self.fit_view(rect.size());
         }
         if self.has_gpu {
             let frame = self.scene_frame();
@@ -432,11 +481,16 @@ impl ArmvizApp {
         } else {
             format!("{caption} · no 3D view (no wgpu renderer)")
         };
-        // A label rather than painted text, so assistive technology (and tests) read it.
-        let header = Rect::from_min_size(
-            rect.left_top() + egui::vec2(10.0, 8.0),
-            egui::vec2(rect.width() - 20.0, 20.0),
+        // The view's buttons take the top right corner; the caption the rest of the line.
+        let buttons = Rect::from_min_max(
+            egui::pos2(rect.right() - VIEW_BUTTONS_WIDTH - 10.0, rect.top() + 6.0),
+            egui::pos2(rect.right() - 10.0, rect.top() + 30.0),
         );
+        let header = Rect::from_min_max(
+            rect.left_top() + egui::vec2(10.0, 8.0),
+            egui::pos2(buttons.left() - 8.0, rect.top() + 28.0),
+        );
+        // A label rather than painted text, so assistive technology (and tests) read it.
         let text = egui::RichText::new(caption)
             .size(14.0)
             .color(egui::Color32::from_gray(220));
@@ -446,6 +500,48 @@ impl ArmvizApp {
         ui.scope_builder(place, |ui| {
             ui.add(egui::Label::new(text).selectable(false).truncate())
         });
+        let place = egui::UiBuilder::new()
+            .max_rect(buttons)
+            .layout(egui::Layout::right_to_left(egui::Align::Center));
+        ui.scope_builder(place, |ui| self.view_buttons(ui));
+        if self.clock.shown {
+            let line = Rect::from_min_size(
+                egui::pos2(buttons.left(), buttons.bottom() + 2.0),
+                egui::vec2(VIEW_BUTTONS_WIDTH, 18.0),
+            );
+            let text = egui::RichText::new(self.clock.readout())
+                .size(12.0)
+                .monospace()
+                .color(egui::Color32::from_gray(200));
+            let place = egui::UiBuilder::new()
+                .max_rect(line)
+                .layout(egui::Layout::right_to_left(egui::Align::Min));
+            ui.scope_builder(place, |ui| {
+                ui.add(egui::Label::new(text).selectable(false).truncate())
+                    .on_hover_text("the mean time between the last 30 frames")
+            });
+        }
+    }
+
+    /// Fit, the frame-time readout and help, over the 3D view's top right corner.
+    fn view_buttons(&mut self, ui: &mut Ui) {
+        if ui
+            .button("Help")
+            .on_hover_text("mouse and keys (F1)")
+            .clicked()
+        {
+            self.help_open = !self.help_open;
+        }
+        ui.toggle_value(&mut self.clock.shown, "Frame time")
+            .on_hover_text("show milliseconds per frame and frames per second");
+        if ui
+            .button("Fit")
+            .on_hover_text("frame the arm and the obstacles (F, Home, double-click)")
+            .accessible_name("Fit view")
+            .clicked()
+        {
+            self.fit_pending = true;
+        }
     }
 
     fn scene_panel(&mut self, ui: &mut Ui) {
@@ -463,7 +559,8 @@ impl ArmvizApp {
             CollapsingHeader::new("Planner")
                 .default_open(true)
                 .show(ui, |ui| {
-                    match planner::show(ui, &mut self.model, self.worker.busy(), &mut self.live) {
+                    let (busy, progress) = (self.worker.busy(), self.worker.progress());
+                    match planner::show(ui, &mut self.model, busy, progress, &mut self.live) {
                         Some(planner::Action::Plan) => self.plan(),
                         Some(planner::Action::Cancel) => self.cancel_plan(),
                         None => {}
@@ -507,7 +604,16 @@ fn gesture(ctx: &egui::Context) -> Option<history::Gesture> {
 impl eframe::App for ArmvizApp {
     fn ui(&mut self, ui: &mut Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        self.clock
+            .tick(ctx.input(|i| i.unstable_dt), frame.info().cpu_usage);
+        if self.clock.shown {
+            ctx.request_repaint();
+        }
         self.receive_plan();
+        if self.worker.busy().is_some() {
+            // The search's counters move on without input events.
+            ctx.request_repaint_after(PROGRESS_EVERY);
+        }
         self.animate(&ctx);
         self.autosave_tick(&ctx);
         if ctx.input(|i| i.viewport().close_requested())
@@ -539,9 +645,10 @@ impl eframe::App for ArmvizApp {
         Panel::bottom("plots")
             .resizable(true)
             .default_size(210.0)
-            .show(ui, |ui| self.plots.show(ui, &self.model, &self.replay));
+            .show(ui, |ui| self.plots.show(ui, &self.model, &mut self.replay));
         CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
-        panels::dialogs::show(&ctx, self);
+        panels::help::show(&ctx, &mut self.help_open);
+        panels::dialogs::show(&ctx, self, frame.wgpu_render_state());
     }
 
     fn on_exit(&mut self) {

@@ -82,6 +82,15 @@ impl Replay {
         self.traj_playing = true;
     }
 
+    /// Shows the trajectory at `t` seconds, paused (the plot was clicked or dragged there).
+    pub fn scrub(&mut self, t: f64) {
+        self.mode = Mode::Trajectory;
+        self.t = t;
+        self.traj_playing = false;
+        self.tree_playing = false;
+        self.then_trajectory = false;
+    }
+
     /// Steps the tree by `delta` iterations within `0..iterations`, pausing playback.
     pub fn step_tree(&mut self, delta: i64, iterations: usize) {
         self.mode = Mode::Tree;

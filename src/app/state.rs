@@ -6,8 +6,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::history::{History, Step};
+use super::panels::fmt_fixed;
 use crate::collision::{Ball, CheckReport, CollisionWorld, balls};
-use crate::plan::{EventLog, SearchResult};
+use crate::plan::{EventLog, Progress, SearchResult};
 use crate::robot::Robot;
 use crate::scene::{Goal, Planned, Scene};
 use crate::traj::Sample;
@@ -162,12 +163,10 @@ impl Model {
                 .find_map(|(j, (link, v))| {
                     let [lo, hi] = link.limits;
                     (*v < lo || *v > hi).then(|| {
+                        let [v, lo, hi] = [*v, lo, hi].map(|x| fmt_fixed(x.to_degrees(), 1));
                         format!(
-                            "{what} joint {} = {:.1}° is outside the new limits [{:.1}°, {:.1}°]",
-                            j + 1,
-                            v.to_degrees(),
-                            lo.to_degrees(),
-                            hi.to_degrees()
+                            "{what} joint {} = {v}° is outside the new limits [{lo}°, {hi}°]",
+                            j + 1
                         )
                     })
                 })
@@ -306,11 +305,18 @@ pub struct PlanView {
 }
 
 impl PlanView {
-    /// Plans `scene` (blocking) and derives what the window needs.
-    pub fn compute(planned_scene: Scene, number: u64, revision: u64, live: bool) -> Self {
+    /// Plans `scene` (blocking), the search publishing to `progress`, and derives what the
+    /// window needs.
+    pub fn compute(
+        planned_scene: Scene,
+        number: u64,
+        revision: u64,
+        live: bool,
+        progress: &Progress,
+    ) -> Self {
         let scene = &planned_scene;
         let began = Instant::now();
-        let result = scene.plan();
+        let result = scene.plan_reporting(Some(progress));
         let (outcome, failed_search) = match result {
             Ok(planned) => (Ok(planned), None),
             Err(e) => (Err(e.failure.describe(scene)), e.search),

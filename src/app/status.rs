@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use super::panels::planner::LIVE_BUDGET_MS;
 use super::state::PlanView;
+use crate::plan::ProgressSnapshot;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Tone {
@@ -46,19 +47,21 @@ pub fn over_budget(view: &PlanView) -> bool {
 }
 
 /// The plan line of the status bar: the request running (a plan, not a live replan, which is
-/// too quick to read), else what happened to the last request (`note`: cancelled, or no
+/// too quick to read) with its search's counters, else what happened to the last request (`note`: cancelled, or no
 /// thread), else the shown plan's outcome.
 pub fn plan_line(
     running: Option<(Duration, bool)>,
+    progress: Option<ProgressSnapshot>,
     note: Option<&Message>,
     plan: Option<&PlanView>,
     outdated: bool,
 ) -> Option<Message> {
     if let Some((elapsed, false)) = running {
-        return Some(Message::new(
-            format!("planning… {:.1} s", elapsed.as_secs_f64()),
-            Tone::Plain,
-        ));
+        let mut text = format!("planning… {:.1} s", elapsed.as_secs_f64());
+        if let Some(p) = progress.filter(|p| !p.searched) {
+            text += &format!(" · {} iterations, {} nodes", p.iterations, p.nodes);
+        }
+        return Some(Message::new(text, Tone::Plain));
     }
     if let Some(note) = note {
         return Some(note.clone());

@@ -1,10 +1,10 @@
 //! The 3D viewport: an egui-wgpu paint callback drawing with the render module's pipelines,
-//! and the mouse: orbit, pan, zoom, picking and dragging obstacles.
+//! and the mouse: orbit, pan, zoom toward the cursor, fit, picking and dragging obstacles.
 //!
 //! egui's pass has no depth and one sample, so (see `crate::render`) `prepare` renders the
 //! scene into our own MSAA + depth target with egui's encoder and `paint` blits the result.
 
-use egui::{PointerButton, Pos2, Rect, Sense, Ui, Vec2};
+use egui::{Event, InputState, MouseWheelUnit, PointerButton, Pos2, Rect, Sense, Ui, Vec2};
 use glam::{Vec2 as GVec2, Vec3};
 use image::RgbaImage;
 
@@ -117,6 +117,47 @@ pub struct Interaction {
     pub moved: bool,
     /// An obstacle drag ended.
     pub released: bool,
+    /// A double click asked to fit the view.
+    pub fit: bool,
+}
+
+/// How much one wheel notch zooms: the distance times this (in) or divided by it (out).
+pub const ZOOM_STEP: f32 = 0.9;
+/// The camera comes no nearer its target than this, metres: closer, it sits inside the arm.
+pub const MIN_DISTANCE: f32 = 0.4;
+/// Points of a wheel "line", as egui counts them on native windows.
+const POINTS_PER_NOTCH: f32 = 40.0;
+/// Margin around the framed scene, as a factor on its bounding sphere.
+const FIT_MARGIN: f32 = 1.05;
+
+/// Wheel notches this frame, positive away from the user (zoom in). A wheel that reports
+/// points instead of lines (some mice send 120 a notch) counts at most one notch an event, so
+/// no wheel zooms in large jumps; trackpads' small steps count in proportion.
+fn wheel_notches(input: &InputState) -> f32 {
+    input
+        .events
+        .iter()
+        .map(|event| match event {
+            Event::MouseWheel { unit, delta, .. } => match unit {
+                MouseWheelUnit::Line => delta.y.clamp(-3.0, 3.0),
+                MouseWheelUnit::Page => delta.y.clamp(-1.0, 1.0) * 3.0,
+                MouseWheelUnit::Point => (delta.y / POINTS_PER_NOTCH).clamp(-1.0, 1.0),
+            },
+            _ => 0.0,
+        })
+        .sum()
+}
+
+/// Pinch zoom this frame (touch screens, trackpads), as a distance factor.
+fn pinch_factor(input: &InputState) -> f32 {
+    input
+        .events
+        .iter()
+        .filter_map(|event| match event {
+            Event::Zoom(z) if *z > 0.0 && z.is_finite() => Some(1.0 / z),
+            _ => None,
+        })
+        .product()
 }
 
 pub struct Viewport {
@@ -200,11 +241,32 @@ impl Viewport {
             let d = response.drag_delta();
             self.camera.pan(d.x, d.y, size);
         }
-        if response.hovered() {
-            let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
-            self.camera.zoom((-scroll * 0.002).exp() / pinch);
+        if response.double_clicked() {
+            out.fit = true;
+        }
+        if response.hovered()
+            && let Some(pointer) = response.hover_pos()
+        {
+            let (notches, pinch) = ui.input(|i| (wheel_notches(i), pinch_factor(i)));
+            let factor = ZOOM_STEP.powf(notches) * pinch;
+            if factor != 1.0 {
+                // Zooming in stops at the nearest distance; zooming out is free.
+                let factor = factor.max((MIN_DISTANCE / self.camera.distance).min(1.0));
+                self.camera.zoom_at(factor, local(pointer), size);
+            }
         }
         (rect, out)
+    }
+
+    /// Frames `balls` (centre, radius), the orbit centre at `center`, in a viewport of `size`.
+    pub fn fit(&mut self, center: Vec3, balls: &[(Vec3, f32)], size: Vec2) {
+        let radius = balls
+            .iter()
+            .map(|(c, r)| c.distance(center) + r)
+            .fold(0.1_f32, f32::max);
+        let aspect = size.x / size.y.max(1.0);
+        self.camera
+            .frame_sphere(center, radius * FIT_MARGIN, aspect);
     }
 
     /// Queues the frame for drawing in `rect`, with the mouse help in a corner.
@@ -217,7 +279,7 @@ impl Viewport {
         painter.text(
             rect.left_bottom() + egui::vec2(10.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
-            "drag: orbit · right drag: pan · wheel: zoom · click or drag a sphere (Shift: along an axis)",
+            "drag: orbit · right drag: pan · wheel: zoom · F: fit · click or drag a sphere (Shift: along an axis) · F1: help",
             egui::FontId::proportional(12.0),
             egui::Color32::from_gray(150),
         );
@@ -298,4 +360,53 @@ fn drag_target(
         (denom > 1e-4).then(|| (ad * w.dot(d) - w.dot(axis)) / denom)
     };
     Some(grab.center + axis * (along(o1, d1)? - along(o0, d0)?))
+}
+
+/// What the fit view frames, as balls (centre, radius): the arm at `poses` (each cylinder by
+/// its two end balls, which bound it for a distance measure), the tool point and the obstacles;
+/// and the orbit centre, the middle of the arm at the first pose, so orbiting turns about the
+/// robot.
+pub fn framed(model: &Model, poses: &[&[f64]]) -> (Vec3, Vec<(Vec3, f32)>) {
+    let robot = &model.scene.robot;
+    let point = |p: nalgebra::Point3<f64>| Vec3::new(p.x as f32, p.y as f32, p.z as f32);
+    let arm = |q: &[f64]| -> Vec<(Vec3, f32)> {
+        let frames = robot.fk(q);
+        let mut balls: Vec<(Vec3, f32)> = robot
+            .cylinders
+            .iter()
+            .flat_map(|c| {
+                let pose = robot.frame_pose(&frames, c.frame);
+                let end = |at: f64| {
+                    let mut local = nalgebra::Point3::origin();
+                    local[c.axis.index()] = at;
+                    (point(pose * local), c.radius as f32)
+                };
+                [end(c.from), end(c.to)]
+            })
+            .collect();
+        balls.push((crate::view::tool_point(robot, q), 0.02));
+        balls
+    };
+    let first = poses.first().map_or_else(Vec::new, |q| arm(q));
+    let (lo, hi) = first.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), (c, r)| (lo.min(*c - *r), hi.max(*c + *r)),
+    );
+    let center = if lo.is_finite() && hi.is_finite() {
+        (lo + hi) / 2.0
+    } else {
+        Vec3::ZERO
+    };
+    let mut balls = first;
+    for q in poses.iter().skip(1) {
+        balls.extend(arm(q));
+    }
+    balls.extend(
+        model
+            .scene
+            .obstacles
+            .iter()
+            .map(|o| (Vec3::from(o.center.map(|v| v as f32)), o.radius as f32)),
+    );
+    (center, balls)
 }

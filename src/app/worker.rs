@@ -1,15 +1,20 @@
 //! Planning off the UI thread. Each request plans a clone of the scene on its own thread, so
 //! edits made meanwhile cannot touch it, and the result carries the revision it was made for.
 //!
-//! `Scene::plan` has no cancel hook: cancelling forgets the running request, whose thread runs
-//! to completion and whose result is then dropped; the window returns at once. Live requests
-//! (an obstacle being dragged) queue behind a running live request, the latest replacing any
-//! queued one, so at most one live plan runs at a time.
+//! The search publishes its counters to a [`Progress`] the window polls each frame.
+//!
+//! Cancelling (or a new request) forgets the running request and asks its search to stop; its
+//! thread ends soon after (shortening and smoothing are not interrupted), and its result is
+//! dropped; the window returns at once. Live requests (an obstacle being dragged) queue behind
+//! a running live request, the latest replacing any queued one, so at most one live plan runs
+//! at a time.
 
+use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::time::{Duration, Instant};
 
 use super::state::PlanView;
+use crate::plan::{Progress, ProgressSnapshot};
 use crate::scene::Scene;
 
 pub struct Job {
@@ -24,6 +29,7 @@ struct Running {
     id: u64,
     started: Instant,
     live: bool,
+    progress: Arc<Progress>,
 }
 
 pub struct Worker {
@@ -66,13 +72,24 @@ impl Worker {
 
     /// Forgets the running and queued requests (see the module comment).
     pub fn cancel(&mut self) {
-        self.running = None;
+        self.forget_running();
         self.queued = None;
+    }
+
+    fn forget_running(&mut self) {
+        if let Some(running) = self.running.take() {
+            running.progress.cancel();
+        }
     }
 
     /// How long the current request has been running, and whether it is live.
     pub fn busy(&self) -> Option<(Duration, bool)> {
         self.running.as_ref().map(|r| (r.started.elapsed(), r.live))
+    }
+
+    /// The running request's search counters so far.
+    pub fn progress(&self) -> Option<ProgressSnapshot> {
+        self.running.as_ref().map(|r| r.progress.snapshot())
     }
 
     /// The result of the current request once it is done; stale results are dropped.
@@ -96,17 +113,21 @@ impl Worker {
     fn spawn(&mut self, job: Job) -> Result<(), String> {
         let id = self.next_id;
         self.next_id += 1;
+        self.forget_running();
+        let progress = Arc::new(Progress::default());
         self.running = Some(Running {
             id,
             started: Instant::now(),
             live: job.live,
+            progress: progress.clone(),
         });
         let tx = self.tx.clone();
         let ctx = self.ctx.clone();
         let spawned = std::thread::Builder::new()
             .name("armviz planner".into())
             .spawn(move || {
-                let view = PlanView::compute(job.scene, job.number, job.revision, job.live);
+                let view =
+                    PlanView::compute(job.scene, job.number, job.revision, job.live, &progress);
                 // The window may have closed meanwhile; then nobody wants the result.
                 if tx.send((id, view)).is_ok() {
                     ctx.request_repaint();

@@ -4,7 +4,7 @@
 use super::config::PlannerConfig;
 use super::events::{NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{Nearest, SearchResult, SearchRun, branch, steer};
+use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, steer};
 use crate::collision::CollisionWorld;
 
 pub fn rrt_connect(
@@ -12,8 +12,9 @@ pub fn rrt_connect(
     start: &[f64],
     goal: &[f64],
     config: &PlannerConfig,
+    progress: Option<&Progress>,
 ) -> SearchResult {
-    let mut run = SearchRun::new(world, config);
+    let mut run = SearchRun::new(world, config, progress);
     let dof = run.log.dof;
     let mut trees = [NearestIndex::new(dof), NearestIndex::new(dof)];
     let roots = [
@@ -27,6 +28,9 @@ pub fn rrt_connect(
     let mut active = 0usize;
 
     for _ in 0..config.max_iterations {
+        if !run.tick() {
+            break;
+        }
         let other_root = run.log.node(roots[1 - active] as usize).to_vec();
         run.sampler
             .biased(config.effective_goal_bias(), &other_root, &mut sample);

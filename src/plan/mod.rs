@@ -14,7 +14,9 @@ pub use config::{Algorithm, GOAL_TOLERANCE_FACTORS, MAX_ITERATIONS, PlannerConfi
 pub use events::{Event, EventLog, NO_NODE, Outcome, Rewire, TreeSnapshot};
 pub use goal::{GoalError, GoalSpec, resolve_goal};
 pub use nearest::NearestIndex;
-pub use search::{Failure, Prover, Sampler, SearchResult, SearchStats, distance};
+pub use search::{
+    Failure, Progress, ProgressSnapshot, Prover, Sampler, SearchResult, SearchStats, distance,
+};
 pub use shortcut::{path_length, shorten};
 
 use crate::collision::CollisionWorld;
@@ -52,6 +54,17 @@ pub fn search(
     goal: &[f64],
     config: &PlannerConfig,
 ) -> SearchResult {
+    search_reporting(world, start, goal, config, None)
+}
+
+/// [`search`], publishing its counters to `progress` as it goes.
+pub fn search_reporting(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    config: &PlannerConfig,
+    progress: Option<&Progress>,
+) -> SearchResult {
     if let Err(failure) = check_endpoints(world, start, goal) {
         return SearchResult {
             path: Err(failure),
@@ -61,8 +74,46 @@ pub fn search(
         };
     }
     match config.algorithm {
-        Algorithm::Rrt => rrt::goal_steered_rrt(world, start, goal, config),
-        Algorithm::RrtConnect => connect::rrt_connect(world, start, goal, config),
-        Algorithm::RrtStar => star::rrt_star(world, start, goal, config),
+        Algorithm::Rrt => rrt::goal_steered_rrt(world, start, goal, config, progress),
+        Algorithm::RrtConnect => connect::rrt_connect(world, start, goal, config, progress),
+        Algorithm::RrtStar => star::rrt_star(world, start, goal, config, progress),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::builtin_scene;
+
+    #[test]
+    fn progress_ends_at_the_search_counts_and_changes_nothing() {
+        let scene = builtin_scene("seed").expect("built in");
+        let world = scene.collision_world();
+        let goal = scene.goal_configuration().expect("a goal");
+        for algorithm in Algorithm::ALL {
+            let config = PlannerConfig {
+                algorithm,
+                max_iterations: 600,
+                ..scene.planner.clone()
+            };
+            let progress = Progress::default();
+            assert_eq!(progress.snapshot().best_cost, None);
+            let reported = search_reporting(&world, &scene.start, &goal, &config, Some(&progress));
+            let plain = search(&world, &scene.start, &goal, &config);
+            assert_eq!(reported.log, plain.log, "{algorithm:?}: the same search");
+            let now = progress.snapshot();
+            assert!(now.searched);
+            assert_eq!(now.iterations, reported.stats.iterations, "{algorithm:?}");
+            assert_eq!(now.nodes, reported.stats.nodes, "{algorithm:?}");
+            let best = reported.cost_history.last().map(|(_, c)| *c);
+            assert_eq!(now.best_cost, best, "{algorithm:?}");
+
+            // Cancelled, a search stops at its next iteration.
+            let cancelled = Progress::default();
+            cancelled.cancel();
+            let stopped = search_reporting(&world, &scene.start, &goal, &config, Some(&cancelled));
+            assert_eq!(stopped.stats.iterations, 0, "{algorithm:?}");
+            assert!(stopped.path.is_err());
+        }
     }
 }

@@ -4,7 +4,7 @@
 use super::config::PlannerConfig;
 use super::events::{NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{Nearest, SearchResult, SearchRun, branch, distance};
+use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, distance};
 use crate::collision::CollisionWorld;
 
 fn unit(v: &[f64]) -> Vec<f64> {
@@ -34,9 +34,10 @@ pub fn goal_steered_rrt(
     start: &[f64],
     goal: &[f64],
     config: &PlannerConfig,
+    progress: Option<&Progress>,
 ) -> SearchResult {
     let robot = world.robot();
-    let mut run = SearchRun::new(world, config);
+    let mut run = SearchRun::new(world, config, progress);
     let mut index = NearestIndex::new(robot.dof());
     index.insert(start, run.log.add_node(start, NO_NODE, 0));
 
@@ -52,6 +53,9 @@ pub fn goal_steered_rrt(
     let mut found = None;
 
     for _ in 0..config.max_iterations {
+        if !run.tick() {
+            break;
+        }
         run.sampler
             .biased(config.effective_goal_bias(), goal, &mut sample);
         let (near, _) = index.nearest(&sample).expect("the tree has its root");

@@ -2,6 +2,7 @@
 //! limits, and the outcome types.
 
 use std::fmt;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -216,19 +217,98 @@ impl Nearest {
     }
 }
 
+/// Counters a running search publishes for another thread to read (a window's progress
+/// bar): a few relaxed stores an iteration, nothing else, so the search is the same search.
+/// The other thread may also cancel the search, which then ends as if its budget ran out.
+#[derive(Debug)]
+pub struct Progress {
+    iterations: AtomicU64,
+    nodes: AtomicU64,
+    /// RRT*: the best path cost so far, as f64 bits; NaN while there is none.
+    best_cost: AtomicU64,
+    searched: AtomicBool,
+    cancelled: AtomicBool,
+}
+
+/// What [`Progress`] says at one moment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProgressSnapshot {
+    pub iterations: u64,
+    pub nodes: u64,
+    /// RRT*: the cost (joint-space length) of the best path so far.
+    pub best_cost: Option<f64>,
+    /// The search is over (what follows, shortening and smoothing, is not counted).
+    pub searched: bool,
+}
+
+impl Default for Progress {
+    fn default() -> Self {
+        Self {
+            iterations: AtomicU64::new(0),
+            nodes: AtomicU64::new(0),
+            best_cost: AtomicU64::new(f64::NAN.to_bits()),
+            searched: AtomicBool::new(false),
+            cancelled: AtomicBool::new(false),
+        }
+    }
+}
+
+impl Progress {
+    /// Asks the search to stop at its next iteration.
+    pub fn cancel(&self) {
+        self.cancelled.store(true, Ordering::Relaxed);
+    }
+
+    pub fn snapshot(&self) -> ProgressSnapshot {
+        let best = f64::from_bits(self.best_cost.load(Ordering::Relaxed));
+        ProgressSnapshot {
+            iterations: self.iterations.load(Ordering::Relaxed),
+            nodes: self.nodes.load(Ordering::Relaxed),
+            best_cost: (!best.is_nan()).then_some(best),
+            searched: self.searched.load(Ordering::Relaxed),
+        }
+    }
+}
+
 /// A search in progress: what every planner keeps (the log, the edge prover, the sampler).
 pub(super) struct SearchRun<'w> {
     pub log: EventLog,
     pub prover: Prover<'w>,
     pub sampler: Sampler,
+    progress: Option<&'w Progress>,
 }
 
 impl<'w> SearchRun<'w> {
-    pub(super) fn new(world: &'w CollisionWorld, config: &PlannerConfig) -> Self {
+    pub(super) fn new(
+        world: &'w CollisionWorld,
+        config: &PlannerConfig,
+        progress: Option<&'w Progress>,
+    ) -> Self {
         Self {
             log: EventLog::new(world.robot().dof()),
             prover: Prover::new(world),
             sampler: Sampler::new(config.seed, world.robot().limits()),
+            progress,
+        }
+    }
+
+    /// Publishes the iterations and nodes so far; planners call it once an iteration and stop
+    /// when it returns false (cancelled).
+    pub(super) fn tick(&self) -> bool {
+        let Some(p) = self.progress else {
+            return true;
+        };
+        p.iterations
+            .store(self.log.iterations() as u64, Ordering::Relaxed);
+        p.nodes
+            .store(self.log.node_count() as u64, Ordering::Relaxed);
+        !p.cancelled.load(Ordering::Relaxed)
+    }
+
+    /// Publishes a new best path cost.
+    pub(super) fn best_cost(&self, cost: f64) {
+        if let Some(p) = self.progress {
+            p.best_cost.store(cost.to_bits(), Ordering::Relaxed);
         }
     }
 
@@ -238,6 +318,10 @@ impl<'w> SearchRun<'w> {
         found: Result<Vec<Vec<f64>>, Nearest>,
         cost_history: Vec<(u64, f64)>,
     ) -> SearchResult {
+        self.tick();
+        if let Some(p) = self.progress {
+            p.searched.store(true, Ordering::Relaxed);
+        }
         let stats = self.prover.stats(&self.log);
         let path = found.map_err(|Nearest { q, gap }| Failure::Exhausted {
             iterations: stats.iterations,

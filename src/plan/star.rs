@@ -8,7 +8,7 @@ use std::time::Instant;
 use super::config::PlannerConfig;
 use super::events::{EventLog, NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{Nearest, Prover, SearchResult, SearchRun, branch, distance, steer};
+use super::search::{Nearest, Progress, Prover, SearchResult, SearchRun, branch, distance, steer};
 use crate::collision::CollisionWorld;
 
 /// Volume of the unit ball in `d` dimensions.
@@ -177,15 +177,19 @@ pub fn rrt_star(
     start: &[f64],
     goal: &[f64],
     config: &PlannerConfig,
+    progress: Option<&Progress>,
 ) -> SearchResult {
     let began = Instant::now();
-    let mut run = SearchRun::new(world, config);
+    let mut run = SearchRun::new(world, config, progress);
     let mut tree = StarTree::new(world, &mut run.log, start);
     let mut goal_node: Option<u32> = None;
     let mut cost_history = Vec::new();
     let mut sample = Vec::with_capacity(run.log.dof);
 
     for iteration in 0..config.max_iterations {
+        if !run.tick() {
+            break;
+        }
         if let Some(budget) = config.time_budget_ms
             && goal_node.is_some()
             && began.elapsed().as_secs_f64() * 1e3 > budget
@@ -231,6 +235,7 @@ pub fn rrt_star(
             let best = tree.cost[g as usize];
             if cost_history.last().is_none_or(|(_, c)| best < *c - 1e-12) {
                 cost_history.push((iteration, best));
+                run.best_cost(best);
             }
         }
         run.log.record_added(&sample, 0, parent, reached);

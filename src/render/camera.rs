@@ -94,11 +94,27 @@ impl OrbitCamera {
         }
     }
 
-    /// Places the target at `center` and backs off until a sphere of `radius` fits the
-    /// vertical field of view.
-    pub fn frame_sphere(&mut self, center: Vec3, radius: f32) {
+    /// Multiplies the distance by `factor` like [`Self::zoom`], moving the target so that the
+    /// point at the target's depth under `pixel` stays under it (zoom toward the cursor).
+    pub fn zoom_at(&mut self, factor: f32, pixel: Vec2, viewport: Vec2) {
+        let (eye, dir) = self.ray(pixel, viewport);
+        let along = dir.dot(self.basis().2);
+        let before = self.distance;
+        self.zoom(factor);
+        if along > 1e-6 {
+            let under = eye + dir * (before / along);
+            // A scaling about `under`: the eye and the target move toward it alike.
+            self.target = under + (self.target - under) * (self.distance / before);
+        }
+    }
+
+    /// Places the target at `center` and backs off until a sphere of `radius` fits both the
+    /// vertical and the horizontal field of view of a viewport `aspect` (width / height) wide.
+    pub fn frame_sphere(&mut self, center: Vec3, radius: f32, aspect: f32) {
+        let half_y = 0.5 * self.fov_y;
+        let half_x = (half_y.tan() * aspect.max(1e-3)).atan();
         self.target = center;
-        self.distance = (radius / (0.5 * self.fov_y).sin()).max(self.near * 4.0);
+        self.distance = (radius / half_y.min(half_x).sin()).clamp(self.near * 4.0, self.far * 0.5);
     }
 
     /// World-space ray (origin at the eye, unit direction) through `pixel`, for picking.
@@ -215,5 +231,46 @@ mod tests {
         assert!((cam.distance - 1.5).abs() < 1e-6);
         cam.zoom(0.0);
         assert!((cam.distance - 1.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn zoom_at_keeps_the_point_under_the_cursor() {
+        let mut cam = camera();
+        let cursor = Vec2::new(620.0, 140.0);
+        let (eye, dir) = cam.ray(cursor, VIEWPORT);
+        let under = eye + dir * (cam.distance / dir.dot(cam.basis().2));
+        cam.zoom_at(0.9, cursor, VIEWPORT);
+        assert!((cam.distance - 2.7).abs() < 1e-5);
+        let now = cam.project(under, VIEWPORT).unwrap();
+        assert!((now - cursor).length() < 0.05, "{cursor} -> {now}");
+        // At the centre it is a plain zoom.
+        let target = cam.target;
+        cam.zoom_at(0.5, VIEWPORT / 2.0, VIEWPORT);
+        assert!((cam.target - target).length() < 1e-4);
+    }
+
+    #[test]
+    fn a_framed_sphere_fits_narrow_and_wide_viewports() {
+        let center = Vec3::new(0.2, 0.1, 0.5);
+        for viewport in [Vec2::new(300.0, 600.0), Vec2::new(900.0, 300.0)] {
+            let mut cam = camera();
+            cam.frame_sphere(center, 0.8, viewport.x / viewport.y);
+            assert_eq!(cam.target, center);
+            let (right, up, forward) = cam.basis();
+            // The sphere's silhouette, nearer than its equator, is inside every edge.
+            for d in [right, -right, up, -up, forward, -forward] {
+                let p = cam.project(center + d * 0.8, viewport).unwrap();
+                assert!(
+                    p.x >= 0.0 && p.y >= 0.0 && p.x <= viewport.x && p.y <= viewport.y,
+                    "{viewport}: {p}"
+                );
+            }
+            // And it fills the narrower direction: not framed from far away.
+            let edge = cam.project(center + right * 0.8, viewport).unwrap();
+            let top = cam.project(center + up * 0.8, viewport).unwrap();
+            let fill = ((edge.x - viewport.x / 2.0) / (viewport.x / 2.0))
+                .max((viewport.y / 2.0 - top.y) / (viewport.y / 2.0));
+            assert!(fill > 0.85, "{viewport}: fills {fill}");
+        }
     }
 }

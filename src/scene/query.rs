@@ -5,8 +5,8 @@ use std::time::Instant;
 use super::{Goal, Scene};
 use crate::collision::CollisionWorld;
 use crate::plan::{
-    Failure, GoalError, GoalSpec, PlannerConfig, Prover, SHORTCUT_ROUNDS, Sampler, SearchResult,
-    resolve_goal, search, shorten,
+    Failure, GoalError, GoalSpec, PlannerConfig, Progress, Prover, SHORTCUT_ROUNDS, Sampler,
+    SearchResult, resolve_goal, search_reporting, shorten,
 };
 use crate::robot::touch_pose;
 use crate::traj::{Smoothed, SmoothingOptions, TrajError, smooth_proven};
@@ -89,6 +89,11 @@ impl Scene {
 
     /// Resolves the goal, searches with the scene's planner, shortens the path and smooths it.
     pub fn plan(&self) -> Result<Planned, PlanError> {
+        self.plan_reporting(None)
+    }
+
+    /// [`Self::plan`], the search publishing its counters to `progress` as it goes.
+    pub fn plan_reporting(&self, progress: Option<&Progress>) -> Result<Planned, PlanError> {
         let began = Instant::now();
         let goal = self
             .goal_configuration()
@@ -96,7 +101,7 @@ impl Scene {
         let world = self.collision_world();
         let Searched {
             result, shortened, ..
-        } = self.search_to(&world, &goal, &self.planner);
+        } = self.search_reporting(&world, &goal, &self.planner, progress);
         let path = match &result.path {
             Ok(p) => p.clone(),
             Err(f) => {
@@ -130,8 +135,18 @@ impl Scene {
         goal: &[f64],
         config: &PlannerConfig,
     ) -> Searched {
+        self.search_reporting(world, goal, config, None)
+    }
+
+    fn search_reporting(
+        &self,
+        world: &CollisionWorld,
+        goal: &[f64],
+        config: &PlannerConfig,
+        progress: Option<&Progress>,
+    ) -> Searched {
         let began = Instant::now();
-        let result = search(world, &self.start, goal, config);
+        let result = search_reporting(world, &self.start, goal, config, progress);
         let search_ms = began.elapsed().as_secs_f64() * 1e3;
         let shortened = result.path.as_ref().ok().map(|path| {
             let mut prover = Prover::new(world);

@@ -1,11 +1,15 @@
-//! The modal dialogs: recovering an autosave at start, and unsaved changes on quit, open and
-//! new.
+//! The modal dialogs: recovering an autosave at start, unsaved changes on quit, open and
+//! new, and an export about to replace a file.
 
 use egui::{Id, Modal};
 
 use crate::app::{ArmvizApp, Discard, files};
 
-pub fn show(ctx: &egui::Context, app: &mut ArmvizApp) {
+pub fn show(
+    ctx: &egui::Context,
+    app: &mut ArmvizApp,
+    render_state: Option<&egui_wgpu::RenderState>,
+) {
     if let Some(path) = app.recover.clone() {
         Modal::new(Id::unique("recover autosave")).show(ctx, |ui| {
             ui.heading("Recover unsaved changes?");
@@ -34,6 +38,25 @@ pub fn show(ctx: &egui::Context, app: &mut ArmvizApp) {
     }
     if let Some(discard) = app.confirm.clone() {
         unsaved_changes(ctx, app, discard);
+    }
+    if let Some((export, path)) = app.overwrite.clone() {
+        Modal::new(Id::unique("replace file")).show(ctx, |ui| {
+            ui.heading("Replace the file?");
+            ui.label(format!("{} exists already.", super::files::full(&path)));
+            ui.horizontal(|ui| {
+                if ui.button("Replace").clicked() {
+                    app.overwrite = None;
+                    super::files::write_export(app, export, &path, render_state);
+                }
+                if ui
+                    .button("Cancel")
+                    .accessible_name("Cancel, keep the file")
+                    .clicked()
+                {
+                    app.overwrite = None;
+                }
+            });
+        });
     }
 }
 

@@ -1,5 +1,6 @@
 //! The file bar: one path field with New / Open / Save, undo and redo, and the exports.
-//! Exports go next to the scene path with their own extension (seed.toml → seed.csv).
+//! Exports go next to the scene path with their own extension (seed.toml → seed.csv), asking
+//! before they replace a file; the status names files by their full path.
 
 use std::path::{Path, PathBuf};
 
@@ -62,31 +63,92 @@ pub fn bar(ui: &mut Ui, app: &mut ArmvizApp, render_state: Option<&egui_wgpu::Re
         }
         ui.separator();
         ui.label("Export");
-        if ui
-            .button("CSV")
-            .on_hover_text("trajectory: t, q, qd, qdd")
-            .accessible_name("Export CSV")
-            .clicked()
-        {
-            export_csv(app);
-        }
-        if ui
-            .button("JSON")
-            .on_hover_text("the plan, as `armviz plan` writes it")
-            .accessible_name("Export JSON")
-            .clicked()
-        {
-            export_json(app);
-        }
-        if ui
-            .button("PNG")
-            .on_hover_text("the 3D view as shown")
-            .accessible_name("Save PNG")
-            .clicked()
-        {
-            save_png(app, render_state);
+        for export in Export::ALL {
+            let (text, hint, name) = export.button();
+            if ui
+                .button(text)
+                .on_hover_text(hint)
+                .accessible_name(name)
+                .clicked()
+            {
+                ask_or_export(app, export, render_state);
+            }
         }
     });
+}
+
+/// What the export buttons write, next to the scene path with their own extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Export {
+    Csv,
+    Json,
+    Png,
+}
+
+impl Export {
+    const ALL: [Export; 3] = [Export::Csv, Export::Json, Export::Png];
+
+    /// The button's text, its tooltip and its accessible name.
+    fn button(self) -> (&'static str, &'static str, &'static str) {
+        match self {
+            Export::Csv => ("CSV", "trajectory: t, q, qd, qdd", "Export CSV"),
+            Export::Json => (
+                "JSON",
+                "the plan, as `armviz plan` writes it",
+                "Export JSON",
+            ),
+            Export::Png => ("PNG", "the 3D view as shown", "Save PNG"),
+        }
+    }
+
+    fn extension(self) -> &'static str {
+        match self {
+            Export::Csv => "csv",
+            Export::Json => "json",
+            Export::Png => "png",
+        }
+    }
+}
+
+/// Exports now, or asks first when the file exists already.
+fn ask_or_export(
+    app: &mut ArmvizApp,
+    export: Export,
+    render_state: Option<&egui_wgpu::RenderState>,
+) {
+    if export != Export::Png
+        && let Err(e) = last_plan(app)
+    {
+        app.error(e);
+        return;
+    }
+    match export_path(app, export.extension()) {
+        Ok(path) if path.exists() => app.overwrite = Some((export, path)),
+        Ok(path) => write_export(app, export, &path, render_state),
+        Err(e) => app.error(e),
+    }
+}
+
+/// Writes `export` to `path`, replacing what is there.
+pub fn write_export(
+    app: &mut ArmvizApp,
+    export: Export,
+    path: &Path,
+    render_state: Option<&egui_wgpu::RenderState>,
+) {
+    match export {
+        Export::Csv => export_csv(app, path),
+        Export::Json => export_json(app, path),
+        Export::Png => save_png(app, path, render_state),
+    }
+}
+
+/// `path` as the status bar names it: absolute, so it says where the file went.
+pub fn full(path: &Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
 }
 
 pub fn scene_path(app: &ArmvizApp) -> Result<PathBuf, String> {
@@ -128,7 +190,12 @@ pub fn open_now(app: &mut ArmvizApp, path: &Path) {
     let result = files::open_scene(path).map(|scene| {
         let name = scene.name.clone();
         app.replace_scene(scene, path.exists().then(|| path.to_path_buf()), false);
-        format!("opened {} (scene `{name}`)", path.display())
+        let shown = if path.exists() {
+            full(path)
+        } else {
+            path.display().to_string()
+        };
+        format!("opened {shown} (scene `{name}`)")
     });
     report(app, result);
 }
@@ -154,7 +221,7 @@ pub fn save_to(app: &mut ArmvizApp, path: &Path) -> bool {
     let result = files::save_scene(&app.model.scene, path).map(|()| {
         app.model.mark_saved(path.to_path_buf());
         app.drop_autosave();
-        format!("saved {}", path.display())
+        format!("saved {}", full(path))
     });
     report(app, result)
 }
@@ -170,40 +237,38 @@ fn last_plan(app: &ArmvizApp) -> Result<(&PlanView, &Planned), String> {
     Ok((view, planned))
 }
 
-fn export_csv(app: &mut ArmvizApp) {
-    let result = export_path(app, "csv").and_then(|path| {
-        let (view, planned) = last_plan(app)?;
+fn export_csv(app: &mut ArmvizApp, path: &Path) {
+    let result = last_plan(app).and_then(|(view, planned)| {
         // Like the JSON, the CSV describes the scene as planned.
         let csv = files::trajectory_csv(planned, view.scene.trajectory.dt)?;
-        files::write_atomically(&path, csv.as_bytes())?;
-        Ok(format!("wrote {}", path.display()))
+        files::write_atomically(path, csv.as_bytes())?;
+        Ok(format!("wrote {}", full(path)))
     });
     report(app, result);
 }
 
-fn export_json(app: &mut ArmvizApp) {
-    let result = export_path(app, "json").and_then(|path| {
-        let (view, planned) = last_plan(app)?;
+fn export_json(app: &mut ArmvizApp, path: &Path) {
+    let result = last_plan(app).and_then(|(view, planned)| {
         let json = plan_json(&view.scene, planned, true).map_err(|e| format!("trajectory: {e}"))?;
-        files::write_atomically(&path, (json + "\n").as_bytes())?;
-        Ok(format!("wrote {}", path.display()))
+        files::write_atomically(path, (json + "\n").as_bytes())?;
+        Ok(format!("wrote {}", full(path)))
     });
     report(app, result);
 }
 
-fn save_png(app: &mut ArmvizApp, render_state: Option<&egui_wgpu::RenderState>) {
-    let result = export_path(app, "png").and_then(|path| {
+fn save_png(app: &mut ArmvizApp, path: &Path, render_state: Option<&egui_wgpu::RenderState>) {
+    let result = (|| -> Result<String, String> {
         let render_state = render_state.ok_or("no wgpu renderer: nothing to save")?;
         let image = viewport::read_back(render_state)?;
         image
-            .save(&path)
-            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+            .save(path)
+            .map_err(|e| format!("{}: cannot write: {e}", full(path)))?;
         Ok(format!(
             "wrote {} ({}×{})",
-            path.display(),
+            full(path),
             image.width(),
             image.height()
         ))
-    });
+    })();
     report(app, result);
 }

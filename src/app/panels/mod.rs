@@ -2,6 +2,7 @@
 
 pub mod dialogs;
 pub mod files;
+pub mod help;
 pub mod jog;
 pub mod obstacles;
 pub mod planner;
@@ -97,7 +98,10 @@ pub fn drag_cell(
     // leaves a value set through AccessKit unclamped too: a new value is clamped here.
     let widget = DragValue::new(&mut v)
         .range(range.clone())
-        .clamp_existing_to_range(false);
+        .clamp_existing_to_range(false)
+        .custom_formatter(|v, decimals| {
+            unsigned_zero(egui::emath::format_with_decimals_in_range(v, decimals))
+        });
     let response = ui.add_enabled(enabled, style(widget));
     if !response.changed() || v.is_nan() {
         return (response, None);
@@ -150,7 +154,11 @@ pub fn fmt_num(v: f64, digits: usize) -> String {
 
 /// `v` with exactly `digits` decimals, never "-0.0": a value that rounds to zero has no sign.
 pub fn fmt_fixed(v: f64, digits: usize) -> String {
-    let s = format!("{v:.digits$}");
+    unsigned_zero(format!("{v:.digits$}"))
+}
+
+/// A formatted number that reads as zero ("-0", "-0.000") without its minus sign.
+pub fn unsigned_zero(s: String) -> String {
     match s.strip_prefix('-') {
         Some(unsigned) if unsigned.chars().all(|c| c == '0' || c == '.') => unsigned.to_string(),
         _ => s,
@@ -182,4 +190,21 @@ pub fn fixed_line(ui: &mut Ui, width: f32, message: Option<&Message>) {
         }
         ui.add(Label::new(text).truncate());
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_that_read_as_zero_have_no_sign() {
+        assert_eq!(fmt_fixed(-0.0, 1), "0.0");
+        assert_eq!(fmt_fixed(-0.00004, 3), "0.000");
+        assert_eq!(fmt_fixed(-0.0006, 3), "-0.001");
+        assert_eq!(fmt_num(-0.0, 2), "0");
+        assert_eq!(fmt_num(-0.004, 2), "0");
+        assert_eq!(fmt_num(-1.25, 1), "-1.2");
+        assert_eq!(unsigned_zero("-0".into()), "0");
+        assert_eq!(unsigned_zero("-10".into()), "-10");
+    }
 }

@@ -58,7 +58,8 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
         }
         Some(Goal::Pose(p)) => {
             let t = p.translation.vector * 1e3;
-            format!("pose at ({:.0}, {:.0}, {:.0}) mm", t.x, t.y, t.z)
+            let [x, y, z] = [t.x, t.y, t.z].map(|v| fmt_fixed(v, 0));
+            format!("pose at ({x}, {y}, {z}) mm")
         }
     };
     let goal = Message::new(format!("Goal: {goal}"), Tone::Plain);

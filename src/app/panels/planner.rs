@@ -7,7 +7,7 @@ use egui::{Grid, Ui};
 use super::{Setting, choice_row, drag_row, fixed_line, fmt_num};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone, over_budget, plan_name};
-use crate::plan::{Algorithm, MAX_ITERATIONS, path_length};
+use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig, ProgressSnapshot, path_length};
 
 const ALGORITHM_HINT: &str = "The planner. rrt: the seed's RRT, a fixed step steered \
     toward the goal by Kp. rrt-connect: two trees, from the start and the goal, grown toward \
@@ -45,6 +45,7 @@ pub fn show(
     ui: &mut Ui,
     model: &mut Model,
     busy: Option<(Duration, bool)>,
+    progress: Option<ProgressSnapshot>,
     live: &mut Live,
 ) -> Option<Action> {
     let mut action = None;
@@ -118,6 +119,7 @@ pub fn show(
             ui.label(format!("{what}… {:.1} s", elapsed.as_secs_f64()));
         }
     });
+    progress_line(ui, &model.scene.planner, busy, progress);
     ui.checkbox(&mut live.enabled, "Live replanning while dragging")
         .on_hover_text(format!(
             "replans on every drag step while a plan takes under {LIVE_BUDGET_MS} ms"
@@ -128,6 +130,45 @@ pub fn show(
         fixed_line(ui, width, line.as_ref());
     }
     action
+}
+
+/// The running search against its budget: a bar and the counters, one line always there
+/// (empty while nothing plans) so what follows stays where it is.
+fn progress_line(
+    ui: &mut Ui,
+    config: &PlannerConfig,
+    busy: Option<(Duration, bool)>,
+    progress: Option<ProgressSnapshot>,
+) {
+    let size = egui::vec2(ui.available_width(), ui.spacing().interact_size.y);
+    let (Some((elapsed, _)), Some(p)) = (busy, progress) else {
+        ui.allocate_exact_size(size, egui::Sense::hover());
+        return;
+    };
+    let (fraction, text) = progress_text(config, elapsed, p);
+    ui.add_sized(size, egui::ProgressBar::new(fraction).text(text));
+}
+
+/// How far a search is through its budget (0..=1) and what it has done.
+pub fn progress_text(
+    config: &PlannerConfig,
+    elapsed: Duration,
+    p: ProgressSnapshot,
+) -> (f32, String) {
+    if p.searched {
+        return (1.0, "search done: shortening and smoothing…".into());
+    }
+    let budget = config.max_iterations.max(1);
+    let mut fraction = p.iterations as f64 / budget as f64;
+    // RRT* with a time budget stops on the clock once it has a path.
+    if let (Some(ms), Some(_)) = (config.time_budget_ms, p.best_cost) {
+        fraction = fraction.max(elapsed.as_secs_f64() * 1e3 / ms.max(1.0));
+    }
+    let mut text = format!("{} / {budget} iterations · {} nodes", p.iterations, p.nodes);
+    if let Some(cost) = p.best_cost {
+        text += &format!(" · best {} rad", fmt_num(cost, 3));
+    }
+    (fraction.clamp(0.0, 1.0) as f32, text)
 }
 
 /// The shown plan's outcome, its timing, and whether it is outdated.

@@ -17,6 +17,7 @@ mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
 mod scratch;
 mod status;
+mod view;
 mod work;
 
 fn seed() -> Scene {
