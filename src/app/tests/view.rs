@@ -28,10 +28,10 @@ fn replay_speed_under_simulated_slow_frames() {
     let duration = duration.expect("the seed plans a trajectory");
     assert!(duration > 1.0, "a trajectory of {duration} s is too short");
 
-    h.get_by_label("Trajectory").click();
-    h.run();
     let speed = 0.5;
+    h.state_mut().replay.mode = Mode::Trajectory;
     h.state_mut().replay.speed = speed;
+    h.run();
     h.get_by_label("Play trajectory").click();
     h.step();
     assert!(h.state().replay.traj_playing);
@@ -270,7 +270,7 @@ fn a_running_plan_shows_its_progress_and_cancel_stops_it() {
     let mut h = harness(scene);
     h.run();
     h.get_by_label("Plan").click();
-    h.run();
+    h.step();
     let began = std::time::Instant::now();
     while h
         .state()
