@@ -269,7 +269,8 @@ impl Viewport {
             .frame_sphere(center, radius * FIT_MARGIN, aspect);
     }
 
-    /// Queues the frame for drawing in `rect`, with the mouse help in a corner.
+    /// Queues the frame for drawing in `rect`, with the main mouse and keys in a corner (Help
+    /// lists them all).
     pub fn paint(&self, ui: &mut Ui, rect: Rect, frame: Frame) {
         let painter = ui.painter_at(rect);
         painter.add(egui_wgpu::Callback::new_paint_callback(
@@ -279,7 +280,7 @@ impl Viewport {
         painter.text(
             rect.left_bottom() + egui::vec2(10.0, -8.0),
             egui::Align2::LEFT_BOTTOM,
-            "drag: orbit · right drag: pan · wheel: zoom · F: fit · click or drag a sphere (Shift: along an axis) · F1: help",
+            "drag: orbit · right drag: pan · wheel: zoom · drag a sphere to move it · F: fit · F1: help",
             egui::FontId::proportional(12.0),
             egui::Color32::from_gray(150),
         );
