@@ -21,7 +21,10 @@ const BINDINGS: [(&str, &str); 15] = [
         "Click or drag in the plot",
         "scrub the trajectory replay to that time",
     ),
-    ("Double-click in the plot", "reset the plot's zoom"),
+    (
+        "Right drag in the plot",
+        "zoom to the box (double-click: back)",
+    ),
     ("Delete", "remove the selected sphere"),
     ("Ctrl+Z", "undo"),
     ("Ctrl+Shift+Z, Ctrl+Y", "redo"),

@@ -193,8 +193,8 @@ impl Plots {
             .height(ui.available_height().max(40.0))
             .x_axis_label("t (s)")
             .allow_scroll(false)
-            // A drag scrubs the replay instead of panning; boxed zoom (right drag) and
-            // double-click reset stay.
+            // A drag scrubs the replay instead of panning; the box zoom (right drag) and
+            // the double-click reset stay.
             .allow_drag(false)
             .sense(Sense::click_and_drag())
             .grid_spacing(GRID_MIN_POINTS..=300.0)
@@ -227,7 +227,9 @@ impl Plots {
                 );
             });
         let plot = response.response.accessible_name("joint curves");
-        let pressed = plot.is_pointer_button_down_on() || plot.clicked();
+        // The left button only: a right drag is the plot's box zoom.
+        let primary = ui.input(|i| i.pointer.primary_down());
+        let pressed = plot.is_pointer_button_down_on() && primary || plot.clicked();
         if pressed && let Some(pointer) = plot.interact_pointer_pos() {
             let t = response.transform.value_from_position(pointer).x;
             replay.scrub(t.clamp(0.0, duration));
