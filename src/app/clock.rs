@@ -14,6 +14,9 @@ pub struct FrameClock {
     gaps: VecDeque<f32>,
     /// The time the previous frame's UI code took, seconds (eframe's measure).
     cpu: Option<f32>,
+    /// The readout was on in the last frame too: the gap before this one is a frame's, not
+    /// the idle time before the readout was turned on.
+    counting: bool,
 }
 
 impl FrameClock {
@@ -22,6 +25,10 @@ impl FrameClock {
     pub fn tick(&mut self, gap: f32, cpu: Option<f32>) {
         if !self.shown {
             self.gaps.clear();
+            self.counting = false;
+            return;
+        }
+        if !std::mem::replace(&mut self.counting, true) {
             return;
         }
         if self.gaps.len() == FRAMES {
@@ -60,6 +67,9 @@ mod tests {
         clock.tick(0.5, None);
         assert_eq!(clock.mean_gap(), None, "off: nothing is kept");
         clock.shown = true;
+        // The gap before the first frame shown is idle time, not counted.
+        clock.tick(9.0, None);
+        assert_eq!(clock.mean_gap(), None);
         for _ in 0..100 {
             clock.tick(0.010, None);
         }

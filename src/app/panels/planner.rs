@@ -215,3 +215,47 @@ fn result_lines(model: &Model) -> [Option<Message>; 3] {
         .then(|| Message::new("outdated: the scene was edited after planning", Tone::Warn));
     [Some(outcome), Some(timing), outdated]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn snapshot(iterations: u64, best_cost: Option<f64>) -> ProgressSnapshot {
+        ProgressSnapshot {
+            iterations,
+            nodes: 40,
+            best_cost,
+            searched: false,
+        }
+    }
+
+    #[test]
+    fn progress_is_measured_against_the_budget() {
+        let config = PlannerConfig {
+            max_iterations: 2000,
+            ..PlannerConfig::default()
+        };
+        let second = Duration::from_secs(1);
+        let (fraction, text) = progress_text(&config, second, snapshot(500, None));
+        assert_eq!(fraction, 0.25);
+        assert_eq!(text, "500 / 2000 iterations · 40 nodes");
+
+        // RRT* with a time budget and a path: whichever budget is nearer its end.
+        let timed = PlannerConfig {
+            algorithm: Algorithm::RrtStar,
+            time_budget_ms: Some(2000.0),
+            ..config
+        };
+        let (fraction, text) = progress_text(&timed, second, snapshot(100, Some(2.5)));
+        assert_eq!(fraction, 0.5);
+        assert!(text.ends_with(" · best 2.5 rad"), "{text}");
+        let (fraction, _) = progress_text(&timed, second, snapshot(100, None));
+        assert_eq!(fraction, 0.05, "no path yet: the clock does not stop it");
+
+        let done = ProgressSnapshot {
+            searched: true,
+            ..snapshot(2000, None)
+        };
+        assert_eq!(progress_text(&config, second, done).0, 1.0);
+    }
+}
