@@ -16,8 +16,16 @@ pub fn save_scene(scene: &Scene, path: &Path) -> Result<(), String> {
     write_atomically(path, scene_toml(scene)?.as_bytes())
 }
 
+/// `path` as the window names it: absolute, so it says where the file is.
+pub fn full(path: &Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
+}
+
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    let fail = |e: std::io::Error| format!("{}: cannot write: {e}", path.display());
+    let fail = |e: std::io::Error| format!("{}: cannot write: {e}", full(path));
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(fail)?;
     }

@@ -165,6 +165,9 @@ impl ArmvizApp {
             .autosave
             .clone()
             .filter(|a| files::autosave_is_newer(a, path.as_deref()));
+        // A scene opened from a file is framed, as Open frames it; the seed's own view is
+        // the default camera's.
+        let fit_pending = path.is_some();
         let model = Model::new(scene, path);
         let mut app = Self {
             worker: Worker::new(cc.egui_ctx.clone()),
@@ -196,7 +199,7 @@ impl ArmvizApp {
             quit_confirmed: false,
             has_gpu,
             title: String::new(),
-            fit_pending: false,
+            fit_pending,
             clock: clock::FrameClock::default(),
             help_open: false,
             model,

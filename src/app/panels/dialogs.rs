@@ -42,7 +42,7 @@ pub fn show(
     if let Some((export, path)) = app.overwrite.clone() {
         Modal::new(Id::unique("replace file")).show(ctx, |ui| {
             ui.heading("Replace the file?");
-            ui.label(format!("{} exists already.", super::files::full(&path)));
+            ui.label(format!("{} exists already.", files::full(&path)));
             ui.horizontal(|ui| {
                 if ui.button("Replace").clicked() {
                     app.overwrite = None;

@@ -143,14 +143,6 @@ pub fn write_export(
     }
 }
 
-/// `path` as the status bar names it: absolute, so it says where the file went.
-pub fn full(path: &Path) -> String {
-    std::path::absolute(path)
-        .unwrap_or_else(|_| path.to_path_buf())
-        .display()
-        .to_string()
-}
-
 pub fn scene_path(app: &ArmvizApp) -> Result<PathBuf, String> {
     let text = app.path_text.trim();
     if text.is_empty() {
@@ -191,7 +183,7 @@ pub fn open_now(app: &mut ArmvizApp, path: &Path) {
         let name = scene.name.clone();
         app.replace_scene(scene, path.exists().then(|| path.to_path_buf()), false);
         let shown = if path.exists() {
-            full(path)
+            files::full(path)
         } else {
             path.display().to_string()
         };
@@ -221,7 +213,7 @@ pub fn save_to(app: &mut ArmvizApp, path: &Path) -> bool {
     let result = files::save_scene(&app.model.scene, path).map(|()| {
         app.model.mark_saved(path.to_path_buf());
         app.drop_autosave();
-        format!("saved {}", full(path))
+        format!("saved {}", files::full(path))
     });
     report(app, result)
 }
@@ -242,7 +234,7 @@ fn export_csv(app: &mut ArmvizApp, path: &Path) {
         // Like the JSON, the CSV describes the scene as planned.
         let csv = files::trajectory_csv(planned, view.scene.trajectory.dt)?;
         files::write_atomically(path, csv.as_bytes())?;
-        Ok(format!("wrote {}", full(path)))
+        Ok(format!("wrote {}", files::full(path)))
     });
     report(app, result);
 }
@@ -251,7 +243,7 @@ fn export_json(app: &mut ArmvizApp, path: &Path) {
     let result = last_plan(app).and_then(|(view, planned)| {
         let json = plan_json(&view.scene, planned, true).map_err(|e| format!("trajectory: {e}"))?;
         files::write_atomically(path, (json + "\n").as_bytes())?;
-        Ok(format!("wrote {}", full(path)))
+        Ok(format!("wrote {}", files::full(path)))
     });
     report(app, result);
 }
@@ -262,10 +254,10 @@ fn save_png(app: &mut ArmvizApp, path: &Path, render_state: Option<&egui_wgpu::R
         let image = viewport::read_back(render_state)?;
         image
             .save(path)
-            .map_err(|e| format!("{}: cannot write: {e}", full(path)))?;
+            .map_err(|e| format!("{}: cannot write: {e}", files::full(path)))?;
         Ok(format!(
             "wrote {} ({}×{})",
-            full(path),
+            files::full(path),
             image.width(),
             image.height()
         ))

@@ -131,6 +131,27 @@ fn fit_view_frames_the_tool_and_every_obstacle() {
     h.run();
     assert_all_in_view(&h, "after the Fit button");
 
+    // A double-click: frames 50 ms apart, inside egui's 0.3 s.
+    let mut quick = harness_stepping(seed(), 0.05);
+    quick.run();
+    lose_the_camera(&mut quick);
+    quick.run();
+    let (_, rect) = view(&quick);
+    let at = rect.center();
+    quick.hover_at(at);
+    quick.step();
+    for pressed in [true, false, true, false] {
+        quick.event(Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: Modifiers::NONE,
+        });
+        quick.step();
+    }
+    quick.run();
+    assert_all_in_view(&quick, "after a double-click");
+
     // Open fits the new scene.
     lose_the_camera(&mut h);
     h.get_by_label("Path").set_text_value_accesskit("shelf");
