@@ -85,6 +85,9 @@ fn tree(ui: &mut Ui, replay: &mut Replay, plan: &PlanView) {
         replay.then_trajectory = false;
     }
     ui.horizontal(|ui| {
+        // Tight enough to fit the panel's default width: a row wider than the panel would
+        // widen it, and the 3D view would shrink, when a plan arrives.
+        ui.spacing_mut().item_spacing.x = 4.0;
         for step in [-100i64, -10, -1] {
             if named_button(ui, &step.to_string(), &format!("step {step}")).clicked() {
                 replay.step_tree(step, iterations);
