@@ -652,6 +652,11 @@ impl eframe::App for ArmvizApp {
         CentralPanel::no_frame().show(ui, |ui| self.viewport_ui(ui));
         panels::help::show(&ctx, &mut self.help_open);
         panels::dialogs::show(&ctx, self, frame.wgpu_render_state());
+        if self.fit_pending {
+            // Asked for after the 3D view was laid out (its button, a dialog's Open): the
+            // next frame fits, and nothing else may come to start it.
+            ctx.request_repaint();
+        }
     }
 
     fn on_exit(&mut self) {
