@@ -1,8 +1,9 @@
-//! FK, the configuration check against 4, 12 and 50 balls, and IK (closed form and numeric).
+//! FK, the configuration check against 4, 12 and 50 balls (the 12-ball one also with the
+//! physical world: floor, column, self pairs), and IK (closed form and numeric).
 
 use std::hint::black_box;
 
-use armviz::collision::{Ball, CollisionWorld, Scratch, balls};
+use armviz::collision::{Ball, CollisionWorld, Scratch, WorldOptions, balls};
 use armviz::robot::ik::{NumericIkOptions, solve_numeric};
 use armviz::robot::{Pose, solve_ik};
 use armviz::scene::builtin_robot;
@@ -33,16 +34,26 @@ fn bench(c: &mut Criterion) {
 
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for n in [4, 12, 50] {
-        let world =
-            CollisionWorld::new(robot.clone(), balls(&random_balls(n, &mut rng)), &[], 0.01);
-        let mut scratch = Scratch::default();
-        let mut margins = vec![0.0; world.cylinder_count()];
-        c.bench_function(&format!("check_config_{n}_balls"), |b| {
-            b.iter(|| world.cylinder_margins(black_box(&q), &mut scratch, &mut margins))
-        });
-        c.bench_function(&format!("is_free_{n}_balls"), |b| {
-            b.iter(|| world.is_free(black_box(&q), &mut scratch))
-        });
+        let obstacles = balls(&random_balls(n, &mut rng));
+        let mut worlds = vec![(
+            "",
+            CollisionWorld::new(robot.clone(), obstacles.clone(), &[], 0.01),
+        )];
+        if n == 12 {
+            let physical = CollisionWorld::new(robot.clone(), obstacles, &[], 0.01)
+                .with_world(WorldOptions::PHYSICAL);
+            worlds.push(("_world", physical));
+        }
+        for (suffix, world) in &worlds {
+            let mut scratch = Scratch::default();
+            let mut margins = vec![0.0; world.cylinder_count()];
+            c.bench_function(&format!("check_config_{n}_balls{suffix}"), |b| {
+                b.iter(|| world.cylinder_margins(black_box(&q), &mut scratch, &mut margins))
+            });
+            c.bench_function(&format!("is_free_{n}_balls{suffix}"), |b| {
+                b.iter(|| world.is_free(black_box(&q), &mut scratch))
+            });
+        }
     }
 
     let target = robot.tool_pose(&q);

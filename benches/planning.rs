@@ -1,9 +1,9 @@
 //! Nearest neighbours (kd-tree against a linear scan by tree size), proven edges, and the
-//! planners on the seed scene.
+//! planners on the seed scene (the physical world, and a proven edge also balls-only).
 
 use std::hint::black_box;
 
-use armviz::collision::EdgeScratch;
+use armviz::collision::{EdgeScratch, WorldOptions};
 use armviz::plan::{Algorithm, NearestIndex, search};
 use armviz::scene::builtin_scene;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -36,8 +36,10 @@ fn bench(c: &mut Criterion) {
         });
     }
 
-    let scene = builtin_scene("seed").unwrap();
+    let mut scene = builtin_scene("seed").unwrap();
     let world = scene.collision_world();
+    scene.world = WorldOptions::BALLS_ONLY;
+    let balls_only = scene.collision_world();
     let goal = scene.goal_configuration().unwrap();
     let mut scratch = EdgeScratch::default();
     let a = scene.start.clone();
@@ -48,6 +50,9 @@ fn bench(c: &mut Criterion) {
         .collect();
     c.bench_function("prove_edge_seed_free", |bench| {
         bench.iter(|| world.prove_edge(black_box(&a), black_box(&b), &mut scratch))
+    });
+    c.bench_function("prove_edge_seed_free_balls_only", |bench| {
+        bench.iter(|| balls_only.prove_edge(black_box(&a), black_box(&b), &mut scratch))
     });
 
     let mut group = c.benchmark_group("plan_seed");

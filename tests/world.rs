@@ -619,3 +619,56 @@ fn a_bone_off_every_cylinder_axis_stays_flagged() {
     assert!((holes[0].from - 0.09).abs() < 1e-12, "{:?}", holes[0]);
     assert!((holes[0].to - 0.3).abs() < 1e-12, "{:?}", holes[0]);
 }
+
+/// Every shipped scene × planner × smoothing method: the path, the shortened path, the
+/// smoothing's waypoints and the trajectory (every 1 ms, and finer where a joint moves more
+/// than 0.1°) keep the clearance from the balls, the floor, the column and the arm itself
+/// under the independent models.
+#[test]
+fn every_shipped_plan_and_trajectory_is_clear_of_floor_column_and_arm() {
+    use armviz::plan::Algorithm;
+    use armviz::scene::{BUILTIN_SCENES, builtin_scene};
+    use armviz::traj::Method;
+    use common::{dense_path, dense_trajectory};
+    let mut checked = 0;
+    for (name, _) in BUILTIN_SCENES {
+        let mut scene = builtin_scene(name).expect("built in");
+        assert_eq!(scene.world, WorldOptions::PHYSICAL, "{name}");
+        let ignored = scene.ignored_obstacles();
+        let clearance = scene.clearance;
+        for algorithm in Algorithm::ALL {
+            for method in Method::ALL {
+                scene.planner.algorithm = algorithm;
+                scene.trajectory.method = method;
+                let what = format!("{name} {algorithm} {}", method.name());
+                let planned = scene
+                    .plan()
+                    .unwrap_or_else(|e| panic!("{what}: {}", e.failure.describe(&scene)));
+                let independent = IndependentWorld::new(
+                    &scene.robot,
+                    &scene.obstacles,
+                    &ignored,
+                    scene.world,
+                    clearance,
+                );
+                let slack = 1e-9;
+                let distance = |q: &[f64]| independent.distance(q, clearance - slack);
+                for line in [
+                    &planned.path,
+                    &planned.shortened,
+                    &planned.smoothed.waypoints,
+                ] {
+                    let d = dense_path(&distance, line);
+                    assert!(d >= clearance - slack, "{what}: a path comes {d} m close");
+                }
+                let (d, t, n) = dense_trajectory(&distance, &planned.smoothed.trajectory, 1e-3);
+                assert!(
+                    d >= clearance - slack,
+                    "{what}: the trajectory comes {d} m close at {t} s"
+                );
+                checked += n;
+            }
+        }
+    }
+    assert!(checked > 100_000, "{checked} configurations checked");
+}
