@@ -3,6 +3,9 @@
 
 mod bench;
 mod check;
+mod cspace;
+mod cspace_png;
+mod film;
 mod jsonl;
 mod kinematics;
 mod line;
@@ -102,6 +105,10 @@ enum Command {
     },
     /// Plan a scene: path, shortened waypoints, trajectory and statistics as JSON.
     Plan(plan::PlanArgs),
+    /// A 2-joint slice of configuration space, free or colliding per cell: PNG and/or JSON.
+    Cspace(cspace::CSpaceArgs),
+    /// Plan a scene and film its replay (tree or trajectory) as an animated GIF.
+    Film(film::FilmArgs),
 }
 
 /// Loads `--scene`, or the built-in seed scene.
@@ -128,6 +135,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             json,
         }) => bench::bench(&scenes, planners.as_deref(), queries, json),
         Some(Command::Snapshot(args)) => snapshot::snapshot(&args),
+        Some(Command::Cspace(args)) => cspace::cspace(&args),
+        Some(Command::Film(args)) => film::film(&args),
         Some(Command::Traj { request, scene }) => traj::traj(&request, scene.as_ref()),
         Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),
         None => gui(cli.scene),

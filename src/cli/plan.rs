@@ -1,10 +1,10 @@
 //! `armviz plan`: the plan JSON (README, "Commands").
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use super::CliError;
 use crate::plan::Algorithm;
-use crate::scene::{PlanError, Scene, plan_json};
+use crate::scene::{PlanError, Planned, Scene, plan_json};
 
 /// The arguments of `armviz plan`.
 #[derive(clap::Args, Debug)]
@@ -36,18 +36,23 @@ pub fn load_with_overrides(args: &PlanArgs) -> Result<Scene, CliError> {
     Ok(scene)
 }
 
-pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
-    let scene = load_with_overrides(args)?;
-    let planned = scene.plan().map_err(|PlanError { failure, .. }| CliError {
+/// Plans `scene` (read from `path`); a failure names the file and exits as the contract says.
+pub fn planned(scene: &Scene, path: &Path) -> Result<Planned, CliError> {
+    scene.plan().map_err(|PlanError { failure, .. }| CliError {
         code: failure.exit_code(),
         // The description may quote the scene's own text (its name): one line.
         message: crate::scene::one_line(&format!(
             "{}: {}",
-            args.scene.display(),
-            failure.describe(&scene)
+            path.display(),
+            failure.describe(scene)
         ))
         .into_owned(),
-    })?;
+    })
+}
+
+pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
+    let scene = load_with_overrides(args)?;
+    let planned = planned(&scene, &args.scene)?;
     let text = plan_json(&scene, &planned, args.timings)
         .map_err(|e| CliError::input(format!("{}: trajectory.dt: {e}", scene.name)))?;
     match &args.out {

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use super::CliError;
 use crate::render::{Headless, OrbitCamera};
-use crate::scene::{PlanError, Scene};
+use crate::scene::Scene;
 use crate::view::{Moment, Timeline, Traces, build_frame, default_camera};
 
 /// The arguments of `armviz snapshot`.
@@ -30,7 +30,8 @@ pub struct SnapshotArgs {
     pub camera: Option<String>,
 }
 
-fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
+/// `WIDTHxHEIGHT` (the renderer rejects a zero or oversized side itself).
+pub(super) fn parse_size(text: &str) -> Result<(u32, u32), CliError> {
     let bad = || {
         CliError::input(format!(
             "--size `{text}`: expected WIDTHxHEIGHT, e.g. 640x480"
@@ -84,13 +85,7 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     }
     let wants_plan = args.plan || args.time.is_some() || args.tree_step.is_some();
     let planned = if wants_plan {
-        let planned = scene
-            .plan()
-            .map_err(|PlanError { failure: f, .. }| CliError {
-                code: f.exit_code(),
-                message: format!("{}: {}", args.scene.display(), f.describe(&scene)),
-            })?;
-        Some(planned)
+        Some(super::plan::planned(&scene, &args.scene)?)
     } else {
         None
     };

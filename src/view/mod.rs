@@ -8,6 +8,8 @@
 //! so they draw the same picture; this is the one layer that knows both the scene types and
 //! the renderer's.
 
+mod cspace;
+mod cspace_overlay;
 mod draw;
 mod timeline;
 mod tree;
@@ -15,6 +17,8 @@ mod tree;
 #[cfg(test)]
 mod tests;
 
+pub use cspace::{CSpaceSlice, MAX_SLICE_SIZE, SlicePlane, most_moved_joints};
+pub use cspace_overlay::{SliceEdge, SliceMarks, SliceOverlay, UnitPoint};
 pub use draw::{SceneView, build_frame};
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};
 pub use tree::{Extension, Marks, TreeGeometry, TreeStep};

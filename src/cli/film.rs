@@ -1,0 +1,114 @@
+//! `armviz film`: the replay of a plan (the tree's growth or the trajectory) rendered headless
+//! frame by frame into an animated GIF.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use image::codecs::gif::{GifEncoder, Repeat};
+use image::{Delay, Frame};
+
+use super::CliError;
+use super::snapshot::parse_size;
+use crate::render::Headless;
+use crate::scene::Scene;
+use crate::view::{Play, Timeline, Traces, build_frame, default_camera};
+
+/// Most frames a film may have: at the default size a frame takes a few tenths of a second
+/// to render and quantise in software.
+const MAX_FRAMES: usize = 1000;
+/// Fastest frame rate: GIF delays are whole hundredths of a second, and viewers slow down
+/// anything faster than about 50 fps.
+const MAX_FPS: f64 = 50.0;
+/// The encoder's quantisation effort, 1 (best) to 30 (fastest): 10 is the gif crate's own
+/// compromise.
+const QUANTISE_SPEED: i32 = 10;
+
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum What {
+    Tree,
+    Trajectory,
+}
+
+/// The arguments of `armviz film`.
+#[derive(clap::Args, Debug)]
+pub struct FilmArgs {
+    pub scene: PathBuf,
+    #[arg(long)]
+    pub out: PathBuf,
+    /// What to play: the search tree's growth or the trajectory.
+    #[arg(long, value_enum, default_value_t = What::Trajectory)]
+    pub what: What,
+    #[arg(long, default_value_t = 48)]
+    pub frames: usize,
+    /// WIDTHxHEIGHT in pixels (default 480x360).
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Frames per second.
+    #[arg(long, default_value_t = 12.0)]
+    pub fps: f64,
+}
+
+pub fn film(args: &FilmArgs) -> Result<(), CliError> {
+    let scene = Scene::load(&args.scene).map_err(|e| CliError::input(e.to_string()))?;
+    let (width, height) = parse_size(args.size.as_deref().unwrap_or("480x360"))?;
+    if !(1..=MAX_FRAMES).contains(&args.frames) {
+        return Err(CliError::input(format!(
+            "--frames {}: must be 1..={MAX_FRAMES}",
+            args.frames
+        )));
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= MAX_FPS) {
+        return Err(CliError::input(format!(
+            "--fps {}: must be above 0 and at most {MAX_FPS}",
+            args.fps
+        )));
+    }
+    let planned = super::plan::planned(&scene, &args.scene)?;
+    let log = Some(&planned.search.log);
+    let motion = Some(&planned.smoothed);
+    let traces = Traces::new(&scene.robot, log, motion);
+    let timeline = Timeline::new(log, motion, &traces);
+    let play = match args.what {
+        What::Tree => Play::Tree,
+        What::Trajectory => Play::Trajectory,
+    };
+    let moments = timeline.moments(play, args.frames);
+    if moments.is_empty() {
+        return Err(CliError::job(format!(
+            "{}: the plan has nothing to play",
+            args.scene.display()
+        )));
+    }
+    let mut headless = Headless::new().map_err(|e| CliError::job(format!("film: {e}")))?;
+    let cannot_write = |e: &dyn std::fmt::Display| {
+        CliError::job(format!("{}: cannot write: {e}", args.out.display()))
+    };
+    // Encoded in memory: the encoder's writer would swallow an error on its final flush.
+    let mut gif = Vec::new();
+    let mut encoder = GifEncoder::new_with_speed(&mut gif, QUANTISE_SPEED);
+    encoder
+        .set_repeat(Repeat::Infinite)
+        .map_err(|e| cannot_write(&e))?;
+    let delay = Delay::from_saturating_duration(Duration::from_secs_f64(1.0 / args.fps));
+    let world = scene.collision_world();
+    for moment in moments {
+        let shown = timeline.show(moment, &scene.start);
+        let frame = build_frame(&shown.in_scene(&scene, &world, default_camera()));
+        let image = headless
+            .render_png(&frame, width, height)
+            .map_err(|e| CliError::input(format!("film: {e}")))?;
+        encoder
+            .encode_frame(Frame::from_parts(image, 0, 0, delay))
+            .map_err(|e| cannot_write(&e))?;
+    }
+    drop(encoder);
+    std::fs::write(&args.out, gif).map_err(|e| cannot_write(&e))?;
+    eprintln!(
+        "armviz: {} ({} frames, {width}x{height}, {} fps) on {}",
+        args.out.display(),
+        args.frames,
+        args.fps,
+        headless.adapter_summary()
+    );
+    Ok(())
+}
