@@ -24,7 +24,7 @@ use egui::{
 };
 
 use panels::planner::{self, Live};
-use panels::{jog::Pendant, plots::Plots, robot::RobotEditor};
+use panels::{cspace::CSpacePanel, jog::Pendant, plots::Plots, robot::RobotEditor};
 use replay::{Mode, Replay};
 use state::Model;
 use status::{Message, Tone};
@@ -104,6 +104,7 @@ pub struct ArmvizApp {
     viewport: Viewport,
     robot_editor: RobotEditor,
     pendant: Pendant,
+    cspace: CSpacePanel,
     plots: Plots,
     live: Live,
     /// The path field of the file bar.
@@ -160,6 +161,7 @@ impl ArmvizApp {
             }),
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
+            cspace: CSpacePanel::default(),
             plots: Plots {
                 quantity: panels::plots::Quantity::Position,
             },
@@ -488,6 +490,11 @@ impl ArmvizApp {
                 .default_open(true)
                 .show(ui, |ui| {
                     self.pendant.show(ui, &mut self.model, &mut self.replay);
+                });
+            CollapsingHeader::new("C-space")
+                .default_open(false)
+                .show(ui, |ui| {
+                    self.cspace.show(ui, &mut self.model, &mut self.replay);
                 });
         });
     }

@@ -12,6 +12,7 @@ use super::{ArmvizApp, Startup};
 use crate::scene::{Goal, JointLimit, Scene, builtin_scene};
 use scratch::scratch;
 
+mod cspace;
 mod honesty;
 mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
