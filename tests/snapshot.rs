@@ -12,7 +12,7 @@ use std::path::PathBuf;
 
 use armviz::render::{Frame, Headless, diff_images};
 use armviz::scene::{Scene, builtin_scene};
-use armviz::view::{SceneView, TreeGeometry, TreeStep, build_frame, default_camera};
+use armviz::view::{SceneView, TreeDisplay, TreeGeometry, TreeStep, build_frame, default_camera};
 use common::binary;
 use image::RgbaImage;
 
@@ -34,6 +34,7 @@ fn frame_of(scene: &Scene, q: &[f64]) -> Frame {
         q,
         camera: default_camera(),
         tree: None,
+        tree_display: TreeDisplay::All,
         path: None,
         trail: None,
         selected_obstacle: None,
@@ -115,6 +116,7 @@ fn the_planned_seed_scene_with_tree_path_and_trail_matches_its_snapshot() {
             iteration: 250,
             mark: true,
         }),
+        tree_display: TreeDisplay::All,
         path: Some(&planned.smoothed.waypoints),
         trail: None,
         selected_obstacle: None,
@@ -202,6 +204,7 @@ fn the_tree_frame_has_one_segment_per_non_root_node() {
             iteration: k,
             mark: false,
         }),
+        tree_display: TreeDisplay::All,
         path: None,
         trail: None,
         selected_obstacle: None,

@@ -33,7 +33,7 @@ use worker::{Job, Worker};
 
 use crate::render::{Frame, OrbitCamera};
 use crate::scene::Scene;
-use crate::view::{SceneView, build_frame, default_camera};
+use crate::view::{SceneView, TreeDisplay, build_frame, default_camera};
 
 /// What `run` prints when there is no display to open a window on.
 pub const NO_DISPLAY: &str =
@@ -105,6 +105,7 @@ pub struct ArmvizApp {
     robot_editor: RobotEditor,
     pendant: Pendant,
     cspace: CSpacePanel,
+    tree_display: TreeDisplay,
     plots: Plots,
     live: Live,
     /// The path field of the file bar.
@@ -162,6 +163,7 @@ impl ArmvizApp {
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
             cspace: CSpacePanel::default(),
+            tree_display: TreeDisplay::default(),
             plots: Plots {
                 quantity: panels::plots::Quantity::Position,
             },
@@ -415,6 +417,7 @@ impl ArmvizApp {
         let shown = timeline.show(self.replay.moment(), &self.model.q);
         build_frame(&SceneView {
             selected_obstacle: self.model.selected,
+            tree_display: self.tree_display,
             ..shown.in_scene(&self.model.scene, &self.model.world, self.viewport.camera)
         })
     }
@@ -490,6 +493,11 @@ impl ArmvizApp {
                 .default_open(true)
                 .show(ui, |ui| {
                     self.pendant.show(ui, &mut self.model, &mut self.replay);
+                });
+            CollapsingHeader::new("Tree display")
+                .default_open(false)
+                .show(ui, |ui| {
+                    panels::tree_display::show(ui, &mut self.tree_display)
                 });
             CollapsingHeader::new("C-space")
                 .default_open(false)

@@ -5,7 +5,7 @@
 use glam::{Mat4, Vec3};
 
 use super::tool_point;
-use super::tree::{Extension, Marks, TreeStep};
+use super::tree::{Extension, Marks, TreeDisplay, TreeStep};
 use crate::collision::{CheckReport, CollisionWorld, Contact, Scratch};
 use crate::plan::NO_NODE;
 use crate::render::{
@@ -23,6 +23,7 @@ pub struct SceneView<'a> {
     pub q: &'a [f64],
     pub camera: OrbitCamera,
     pub tree: Option<TreeStep<'a>>,
+    pub tree_display: TreeDisplay,
     /// A joint-space polyline (the planned path) drawn at the tool point.
     pub path: Option<&'a [Vec<f64>]>,
     /// Tool-point positions along the trajectory, drawn as a trail.
@@ -45,7 +46,7 @@ pub fn build_frame(view: &SceneView) -> Frame {
     let mut blocked_cylinder = None;
     let marks = view.tree.and_then(|step| step.marks());
     if let Some(step) = view.tree {
-        draw_tree(&mut frame, step);
+        draw_tree(&mut frame, step, view.tree_display);
         if let Some(marks) = &marks {
             draw_marks(&mut frame, robot, step, marks);
             match &marks.extension {
@@ -80,14 +81,27 @@ fn mat4(pose: &Pose) -> Mat4 {
     Mat4::from_cols_array(&std::array::from_fn(|i| m[(i % 4, i / 4)] as f32))
 }
 
-/// The tree's edges as they stood after the step's iteration, coloured by age.
-fn draw_tree(frame: &mut Frame, step: TreeStep) {
+/// The tree's edges as they stood after the step's iteration, coloured by age; `display`
+/// says which.
+fn draw_tree(frame: &mut Frame, step: TreeStep, display: TreeDisplay) {
+    if display == TreeDisplay::Hidden {
+        return;
+    }
     let snapshot = step.log.snapshot(step.iteration);
     let n = snapshot.node_count.min(step.geometry.positions.len());
-    let parents: Vec<Option<usize>> = snapshot.parents[..n]
+    let mut parents: Vec<Option<usize>> = snapshot.parents[..n]
         .iter()
         .map(|p| (*p != NO_NODE).then_some(*p as usize))
         .collect();
+    if display == TreeDisplay::Branch {
+        let mut branch = vec![None; n];
+        let mut node = step.current_node().filter(|&k| k < n);
+        while let Some(k) = node {
+            branch[k] = parents[k];
+            node = parents[k];
+        }
+        parents = branch;
+    }
     frame.push_tree(
         &step.geometry.positions[..n],
         &parents,

@@ -21,7 +21,7 @@ pub use cspace::{CSpaceSlice, MAX_SLICE_SIZE, SlicePlane, most_moved_joints};
 pub use cspace_overlay::{SliceEdge, SliceMarks, SliceOverlay, UnitPoint};
 pub use draw::{SceneView, build_frame};
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};
-pub use tree::{Extension, Marks, TreeGeometry, TreeStep};
+pub use tree::{Extension, Marks, TreeDisplay, TreeGeometry, TreeStep};
 
 use glam::Vec3;
 

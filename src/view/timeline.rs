@@ -5,7 +5,7 @@ use glam::Vec3;
 
 use super::draw::SceneView;
 use super::tool_point;
-use super::tree::{TreeGeometry, TreeStep};
+use super::tree::{TreeDisplay, TreeGeometry, TreeStep};
 use crate::collision::CollisionWorld;
 use crate::plan::EventLog;
 use crate::render::OrbitCamera;
@@ -104,6 +104,7 @@ impl Shown<'_> {
             q: &self.q,
             camera,
             tree: self.tree,
+            tree_display: TreeDisplay::All,
             path: self.path,
             trail: self.trail,
             selected_obstacle: None,

@@ -47,6 +47,18 @@ pub struct TreeStep<'a> {
     pub mark: bool,
 }
 
+/// How much of the tree the 3D view draws: all of it hides the arm in a big search, and the
+/// branch to the current node is what the arm would follow back to the start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TreeDisplay {
+    #[default]
+    All,
+    /// Only the edges from the current node back to its root.
+    Branch,
+    /// No edges; the iteration's marks stay.
+    Hidden,
+}
+
 /// What one iteration of the search did, in joint space: the replay marks it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Marks {
@@ -69,6 +81,19 @@ pub enum Extension {
 }
 
 impl TreeStep<'_> {
+    /// The node the step is about: the one its iteration added, else the one it extended,
+    /// else (an unmarked step) the newest node.
+    pub fn current_node(&self) -> Option<usize> {
+        match self.marks() {
+            Some(Marks {
+                extension: Extension::Added(node),
+                ..
+            }) => Some(node),
+            Some(marks) => Some(marks.near),
+            None => self.log.snapshot(self.iteration).node_count.checked_sub(1),
+        }
+    }
+
     /// The iteration's marks, if this step is marked and the iteration exists.
     pub fn marks(&self) -> Option<Marks> {
         if !self.mark || self.iteration >= self.log.iterations() {

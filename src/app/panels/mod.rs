@@ -11,6 +11,7 @@ pub mod replay;
 pub mod robot;
 pub mod status;
 pub mod trajectory;
+pub mod tree_display;
 
 use std::ops::RangeInclusive;
 

@@ -71,4 +71,3 @@ fn a_click_in_the_cspace_map_moves_joints_i_and_j_there() {
         "the view shows the new pose"
     );
 }
-

@@ -18,6 +18,7 @@ mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
 mod scratch;
 mod status;
+mod tree_display;
 mod work;
 
 fn seed() -> Scene {
