@@ -158,3 +158,84 @@ fn a_marked_step_poses_the_arm_at_its_extension() {
         .count();
     assert!(red >= 1, "the blocked cylinder is drawn red");
 }
+
+#[test]
+fn a_slice_cell_is_free_exactly_when_the_full_check_finds_no_collision() {
+    let (scene, _, _) = seed();
+    let world = scene.collision_world();
+    let slice = CSpaceSlice::compute(&world, &scene.start, 1, 2, 12);
+    assert_eq!(slice.free.len(), 144);
+    let mut seen = [false, false];
+    for row in 0..12 {
+        for column in 0..12 {
+            let mut q = scene.start.clone();
+            q[1] = slice.plane.cell_centre(0, column, 12);
+            q[2] = slice.plane.cell_centre(1, row, 12);
+            let free = !world.check(&q).collides();
+            assert_eq!(slice.is_free(row, column), free, "cell ({row}, {column})");
+            seen[usize::from(free)] = true;
+        }
+    }
+    assert_eq!(seen, [true, true], "the slice has both kinds of cell");
+}
+
+#[test]
+fn the_plane_maps_joint_values_to_unit_coordinates_and_back() {
+    let (scene, _, _) = seed();
+    let plane = SlicePlane::new(&scene.robot, 3, 0);
+    let mut q = scene.start.clone();
+    q[3] = plane.lo[0] + 0.25 * (plane.hi[0] - plane.lo[0]);
+    q[0] = plane.hi[1];
+    let u = plane.unit(&q);
+    assert!(
+        (u[0] - 0.25).abs() < 1e-12 && (u[1] - 1.0).abs() < 1e-12,
+        "{u:?}"
+    );
+    let [q3, q0] = plane.values(u);
+    assert!((q3 - q[3]).abs() < 1e-12 && (q0 - q[0]).abs() < 1e-12);
+}
+
+#[test]
+fn the_default_slice_is_of_the_two_joints_the_path_moves_most() {
+    let path = vec![
+        vec![0.0, 0.0, 0.0, 0.0],
+        vec![0.1, -0.5, 0.0, 0.2],
+        vec![0.1, 0.0, 0.0, 0.5],
+    ];
+    // Travel: 0.1, 1.0, 0, 0.5.
+    assert_eq!(most_moved_joints(&path, 4), [1, 3]);
+    let still = vec![vec![0.0; 4], vec![0.0, 0.0, 0.3, 0.0]];
+    assert_eq!(
+        most_moved_joints(&still, 4),
+        [0, 1],
+        "one moving joint: the default"
+    );
+}
+
+#[test]
+fn the_overlay_projects_every_tree_edge_the_path_and_the_trajectory() {
+    let (scene, planned, _) = seed();
+    let timeline = timeline();
+    let plane = SlicePlane::new(&scene.robot, 1, 2);
+    let log = &planned.search.log;
+    let last = log.iterations() - 1;
+    let shown = timeline.show(Moment::Tree(last), &scene.start);
+    let overlay = SliceOverlay::new(&plane, &timeline, &shown, &scene.start, Some(&planned.goal));
+    assert_eq!(
+        overlay.tree.len(),
+        log.node_count() - 1,
+        "one edge per non-root node"
+    );
+    assert_eq!(overlay.path.len(), planned.smoothed.waypoints.len());
+    assert_eq!(overlay.path[0], plane.unit(&scene.start));
+    assert_eq!(overlay.goal, Some(plane.unit(&planned.goal)));
+    assert!(overlay.marks.is_some(), "a tree moment marks its iteration");
+    assert!(
+        overlay.trajectory.is_empty(),
+        "the trail belongs to the trajectory moments"
+    );
+    let playing = timeline.show(Moment::Trajectory(0.5), &scene.start);
+    let overlay = SliceOverlay::new(&plane, &timeline, &playing, &scene.start, None);
+    assert_eq!(overlay.trajectory.len(), TRAIL_POINTS + 1);
+    assert_eq!(overlay.pose, Some(plane.unit(&playing.q)));
+}
