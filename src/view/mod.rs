@@ -6,7 +6,8 @@
 //! turns a [`SceneView`] (the scene, the arm's pose, a camera and what is shown) into a
 //! [`crate::render::Frame`]. The window, `armviz snapshot` and the films all go through here,
 //! so they draw the same picture; this is the one layer that knows both the scene types and
-//! the renderer's.
+//! the renderer's. [`CSpaceSlice`] and [`SliceOverlay`] are the same moment seen in a plane of
+//! two joints, for the window's C-space panel and `armviz cspace`.
 
 mod cspace;
 mod cspace_overlay;
