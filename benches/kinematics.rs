@@ -1,11 +1,13 @@
-//! FK, the configuration check against 4, 12 and 50 balls, and IK (closed form and numeric).
+//! FK, the configuration check against 4, 12 and 50 balls, a 128×128 C-space slice of the seed
+//! scene (the whole model, in parallel), and IK (closed form and numeric).
 
 use std::hint::black_box;
 
 use armviz::collision::{Ball, CollisionWorld, Scratch, balls};
 use armviz::robot::ik::{NumericIkOptions, solve_numeric};
 use armviz::robot::{Pose, solve_ik};
-use armviz::scene::builtin_robot;
+use armviz::scene::{builtin_robot, builtin_scene};
+use armviz::view::CSpaceSlice;
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -44,6 +46,12 @@ fn bench(c: &mut Criterion) {
             b.iter(|| world.is_free(black_box(&q), &mut scratch))
         });
     }
+
+    let seed = builtin_scene("seed").expect("built in");
+    let world = seed.collision_world();
+    c.bench_function("cspace_slice_128", |b| {
+        b.iter(|| CSpaceSlice::compute(&world, black_box(&seed.start), 1, 2, 128))
+    });
 
     let target = robot.tool_pose(&q);
     c.bench_function("ik_closed_form_all_branches", |b| {
