@@ -24,7 +24,9 @@ use egui::{
 };
 
 use panels::planner::{self, Live};
-use panels::{cspace::CSpacePanel, jog::Pendant, plots::Plots, robot::RobotEditor};
+use panels::{
+    cspace::CSpacePanel, film::FilmExport, jog::Pendant, plots::Plots, robot::RobotEditor,
+};
 use replay::{Mode, Replay};
 use state::Model;
 use status::{Message, Tone};
@@ -106,6 +108,7 @@ pub struct ArmvizApp {
     pendant: Pendant,
     cspace: CSpacePanel,
     tree_display: TreeDisplay,
+    film: FilmExport,
     plots: Plots,
     live: Live,
     /// The path field of the file bar.
@@ -164,6 +167,7 @@ impl ArmvizApp {
             pendant: Pendant::default(),
             cspace: CSpacePanel::default(),
             tree_display: TreeDisplay::default(),
+            film: FilmExport::default(),
             plots: Plots {
                 quantity: panels::plots::Quantity::Position,
             },
@@ -503,6 +507,16 @@ impl ArmvizApp {
                 .default_open(false)
                 .show(ui, |ui| {
                     self.cspace.show(ui, &mut self.model, &mut self.replay);
+                });
+            CollapsingHeader::new("Film")
+                .default_open(false)
+                .show(ui, |ui| {
+                    let path = panels::files::export_path(self, "gif");
+                    match self.film.show(ui, self.model.plan.as_ref(), path) {
+                        Some(Ok(text)) => self.info(text),
+                        Some(Err(text)) => self.error(text),
+                        None => {}
+                    }
                 });
         });
     }

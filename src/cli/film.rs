@@ -2,16 +2,12 @@
 //! frame by frame into an animated GIF.
 
 use std::path::PathBuf;
-use std::time::Duration;
-
-use image::codecs::gif::{GifEncoder, Repeat};
-use image::{Delay, Frame};
 
 use super::CliError;
 use super::snapshot::parse_size;
-use crate::render::Headless;
+use crate::render::{Headless, RenderError};
 use crate::scene::Scene;
-use crate::view::{Play, Timeline, Traces, build_frame, default_camera};
+use crate::view::{Film, FilmError, Play, Timeline, Traces};
 
 /// Most frames a film may have: at the default size a frame takes a few tenths of a second
 /// to render and quantise in software.
@@ -19,9 +15,6 @@ const MAX_FRAMES: usize = 1000;
 /// Fastest frame rate: GIF delays are whole hundredths of a second, and viewers slow down
 /// anything faster than about 50 fps.
 const MAX_FPS: f64 = 50.0;
-/// The encoder's quantisation effort, 1 (best) to 30 (fastest): 10 is the gif crate's own
-/// compromise.
-const QUANTISE_SPEED: i32 = 10;
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
 pub enum What {
@@ -68,41 +61,27 @@ pub fn film(args: &FilmArgs) -> Result<(), CliError> {
     let motion = Some(&planned.smoothed);
     let traces = Traces::new(&scene.robot, log, motion);
     let timeline = Timeline::new(log, motion, &traces);
-    let play = match args.what {
-        What::Tree => Play::Tree,
-        What::Trajectory => Play::Trajectory,
+    let film = Film {
+        play: match args.what {
+            What::Tree => Play::Tree,
+            What::Trajectory => Play::Trajectory,
+        },
+        frames: args.frames,
+        width,
+        height,
+        fps: args.fps,
     };
-    let moments = timeline.moments(play, args.frames);
-    if moments.is_empty() {
-        return Err(CliError::job(format!(
-            "{}: the plan has nothing to play",
-            args.scene.display()
-        )));
-    }
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("film: {e}")))?;
-    let cannot_write = |e: &dyn std::fmt::Display| {
-        CliError::job(format!("{}: cannot write: {e}", args.out.display()))
-    };
-    // Encoded in memory: the encoder's writer would swallow an error on its final flush.
-    let mut gif = Vec::new();
-    let mut encoder = GifEncoder::new_with_speed(&mut gif, QUANTISE_SPEED);
-    encoder
-        .set_repeat(Repeat::Infinite)
-        .map_err(|e| cannot_write(&e))?;
-    let delay = Delay::from_saturating_duration(Duration::from_secs_f64(1.0 / args.fps));
-    let world = scene.collision_world();
-    for moment in moments {
-        let shown = timeline.show(moment, &scene.start);
-        let frame = build_frame(&shown.in_scene(&scene, &world, default_camera()));
-        let image = headless
-            .render_png(&frame, width, height)
-            .map_err(|e| CliError::input(format!("film: {e}")))?;
-        encoder
-            .encode_frame(Frame::from_parts(image, 0, 0, delay))
-            .map_err(|e| cannot_write(&e))?;
-    }
-    drop(encoder);
-    std::fs::write(&args.out, gif).map_err(|e| cannot_write(&e))?;
+    let gif = film
+        .gif(&mut headless, &scene, &timeline, |_, _| {})
+        .map_err(|e| match e {
+            FilmError::Render(size @ RenderError::InvalidSize { .. }) => {
+                CliError::input(format!("film: {size}"))
+            }
+            other => CliError::job(format!("{}: {other}", args.scene.display())),
+        })?;
+    std::fs::write(&args.out, gif)
+        .map_err(|e| CliError::job(format!("{}: cannot write: {e}", args.out.display())))?;
     eprintln!(
         "armviz: {} ({} frames, {width}x{height}, {} fps) on {}",
         args.out.display(),

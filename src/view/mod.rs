@@ -12,6 +12,7 @@
 mod cspace;
 mod cspace_overlay;
 mod draw;
+mod film;
 mod timeline;
 mod tree;
 
@@ -21,6 +22,7 @@ mod tests;
 pub use cspace::{CSpaceSlice, MAX_SLICE_SIZE, SlicePlane, most_moved_joints};
 pub use cspace_overlay::{SliceEdge, SliceMarks, SliceOverlay, UnitPoint};
 pub use draw::{SceneView, build_frame};
+pub use film::{Film, FilmError};
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};
 pub use tree::{Extension, Marks, TreeDisplay, TreeGeometry, TreeStep};
 

@@ -98,7 +98,7 @@ pub fn scene_path(app: &ArmvizApp) -> Result<PathBuf, String> {
 }
 
 /// The path field with `extension` in place of its own.
-fn export_path(app: &ArmvizApp, extension: &str) -> Result<PathBuf, String> {
+pub fn export_path(app: &ArmvizApp, extension: &str) -> Result<PathBuf, String> {
     Ok(scene_path(app)?.with_extension(extension))
 }
 

@@ -3,6 +3,7 @@
 pub mod cspace;
 pub mod dialogs;
 pub mod files;
+pub mod film;
 pub mod jog;
 pub mod obstacles;
 pub mod planner;

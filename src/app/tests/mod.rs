@@ -13,6 +13,7 @@ use crate::scene::{Goal, JointLimit, Scene, builtin_scene};
 use scratch::scratch;
 
 mod cspace;
+mod film;
 mod honesty;
 mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
