@@ -25,7 +25,9 @@ use egui::{
 };
 
 use panels::planner::{self, Live};
-use panels::{jog::Pendant, plots::Plots, robot::RobotEditor};
+use panels::{
+    cspace::CSpacePanel, film::FilmExport, jog::Pendant, plots::Plots, robot::RobotEditor,
+};
 use replay::{Mode, Replay};
 use state::Model;
 use status::{Message, Tone};
@@ -34,7 +36,7 @@ use worker::{Job, Worker};
 
 use crate::render::{Frame, OrbitCamera};
 use crate::scene::Scene;
-use crate::view::{SceneView, build_frame, default_camera};
+use crate::view::{SceneView, TreeDisplay, build_frame, default_camera};
 
 /// What `run` prints when there is no display to open a window on.
 pub const NO_DISPLAY: &str =
@@ -115,6 +117,9 @@ pub struct ArmvizApp {
     viewport: Viewport,
     robot_editor: RobotEditor,
     pendant: Pendant,
+    cspace: CSpacePanel,
+    tree_display: TreeDisplay,
+    film: FilmExport,
     plots: Plots,
     live: Live,
     /// The path field of the file bar.
@@ -180,6 +185,9 @@ impl ArmvizApp {
             }),
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
+            cspace: CSpacePanel::default(),
+            tree_display: TreeDisplay::default(),
+            film: FilmExport::default(),
             plots: Plots {
                 quantity: panels::plots::Quantity::Position,
             },
@@ -447,6 +455,7 @@ impl ArmvizApp {
         let shown = timeline.show(self.replay.moment(), &self.model.q);
         build_frame(&SceneView {
             selected_obstacle: self.model.selected,
+            tree_display: self.tree_display,
             ..shown.in_scene(&self.model.scene, &self.model.world, self.viewport.camera)
         })
     }
@@ -588,6 +597,26 @@ impl ArmvizApp {
                 .default_open(true)
                 .show(ui, |ui| {
                     self.pendant.show(ui, &mut self.model, &mut self.replay);
+                });
+            CollapsingHeader::new("Tree display")
+                .default_open(false)
+                .show(ui, |ui| {
+                    panels::tree_display::show(ui, &mut self.tree_display)
+                });
+            CollapsingHeader::new("C-space")
+                .default_open(false)
+                .show(ui, |ui| {
+                    self.cspace.show(ui, &mut self.model, &mut self.replay);
+                });
+            CollapsingHeader::new("Film")
+                .default_open(false)
+                .show(ui, |ui| {
+                    let path = panels::files::export_path(self, "gif");
+                    match self.film.show(ui, self.model.plan.as_ref(), path) {
+                        Some(Ok(text)) => self.info(text),
+                        Some(Err(text)) => self.error(text),
+                        None => {}
+                    }
                 });
         });
     }

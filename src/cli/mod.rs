@@ -3,6 +3,9 @@
 
 mod bench;
 mod check;
+mod cspace;
+mod cspace_png;
+mod film;
 mod jsonl;
 mod kinematics;
 mod line;
@@ -91,6 +94,10 @@ enum Command {
     },
     /// Plan a scene: path, shortened waypoints, trajectory and statistics as JSON.
     Plan(plan::PlanArgs),
+    /// A 2-joint slice of configuration space, free or colliding per cell: PNG and/or JSON.
+    Cspace(cspace::CSpaceArgs),
+    /// Plan a scene and film its replay (tree or trajectory) as an animated GIF.
+    Film(film::FilmArgs),
 }
 
 /// Loads `--scene`, or the built-in seed scene.
@@ -112,6 +119,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Some(Command::Plan(args)) => plan::plan(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
         Some(Command::Snapshot(args)) => snapshot::snapshot(&args),
+        Some(Command::Cspace(args)) => cspace::cspace(&args),
+        Some(Command::Film(args)) => film::film(&args),
         Some(Command::Traj { request, scene }) => traj::traj(&request, scene.as_ref()),
         Some(Command::Gui { scene }) => gui(scene.or(cli.scene)),
         None => gui(cli.scene),

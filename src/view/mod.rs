@@ -6,18 +6,25 @@
 //! turns a [`SceneView`] (the scene, the arm's pose, a camera and what is shown) into a
 //! [`crate::render::Frame`]. The window, `armviz snapshot` and the films all go through here,
 //! so they draw the same picture; this is the one layer that knows both the scene types and
-//! the renderer's.
+//! the renderer's. [`CSpaceSlice`] and [`SliceOverlay`] are the same moment seen in a plane of
+//! two joints, for the window's C-space panel and `armviz cspace`.
 
+mod cspace;
+mod cspace_overlay;
 mod draw;
+mod film;
 mod timeline;
 mod tree;
 
 #[cfg(test)]
 mod tests;
 
+pub use cspace::{CSpaceSlice, MAX_SLICE_SIZE, SlicePlane, most_moved_joints};
+pub use cspace_overlay::{SliceEdge, SliceMarks, SliceOverlay, UnitPoint};
 pub use draw::{SceneView, build_frame};
+pub use film::{Film, FilmError};
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};
-pub use tree::{Extension, Marks, TreeGeometry, TreeStep};
+pub use tree::{Extension, Marks, TreeDisplay, TreeGeometry, TreeStep};
 
 use glam::Vec3;
 

@@ -1,7 +1,9 @@
 //! The side and bottom panels, one file each, and the small widgets they share.
 
+pub mod cspace;
 pub mod dialogs;
 pub mod files;
+pub mod film;
 pub mod help;
 pub mod jog;
 pub mod obstacles;
@@ -11,6 +13,7 @@ pub mod replay;
 pub mod robot;
 pub mod status;
 pub mod trajectory;
+pub mod tree_display;
 
 use std::ops::RangeInclusive;
 

@@ -12,11 +12,14 @@ use super::{ArmvizApp, Startup};
 use crate::scene::{Goal, JointLimit, Scene, builtin_scene};
 use scratch::scratch;
 
+mod cspace;
+mod film;
 mod honesty;
 mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
 mod scratch;
 mod status;
+mod tree_display;
 mod view;
 mod work;
 
