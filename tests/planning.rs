@@ -429,3 +429,85 @@ fn planners_refuse_endpoints_in_collision_or_outside_limits() {
     let result = search(&free, &[0.0; 6], &[4.0, 0.0, 0.0, 0.0, 0.0, 0.0], &config);
     assert!(matches!(result.path, Err(Failure::GoalOutsideLimits(0))));
 }
+
+#[test]
+fn every_edge_a_search_puts_in_its_trees_proves_free() {
+    for name in ["narrow", "wrist", "cluttered"] {
+        let scene = builtin_scene(name).unwrap();
+        let world = scene.collision_world();
+        let goal = scene.goal_configuration().unwrap();
+        for algorithm in [Algorithm::RrtConnect, Algorithm::RrtStar] {
+            let config = PlannerConfig {
+                algorithm,
+                max_iterations: 2000,
+                ..scene.planner.clone()
+            };
+            let result = search(&world, &scene.start, &goal, &config);
+            assert!(result.path.is_ok(), "{name}/{algorithm}");
+            let log = &result.log;
+            let mut scratch = EdgeScratch::default();
+            let edges = (0..log.node_count())
+                .filter(|&i| log.first_parent[i] != armviz::plan::NO_NODE)
+                .map(|i| (log.first_parent[i], i as u32))
+                .chain(log.rewires.iter().map(|r| (r.new_parent, r.node)));
+            for (parent, node) in edges {
+                assert!(
+                    world
+                        .prove_edge(
+                            log.node(parent as usize),
+                            log.node(node as usize),
+                            &mut scratch
+                        )
+                        .is_free(),
+                    "{name}/{algorithm}: edge {parent} -> {node}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn rrt_star_solves_the_narrow_scene_whenever_rrt_connect_does_and_only_improves() {
+    let scene = builtin_scene("narrow").unwrap();
+    let world = scene.collision_world();
+    let goal = scene.goal_configuration().unwrap();
+    let mut solved = 0;
+    for seed in 1..=5 {
+        let config = |algorithm| PlannerConfig {
+            algorithm,
+            seed,
+            max_iterations: 1000,
+            ..scene.planner.clone()
+        };
+        let connect = search(&world, &scene.start, &goal, &config(Algorithm::RrtConnect));
+        let star = search(&world, &scene.start, &goal, &config(Algorithm::RrtStar));
+        assert_eq!(connect.path.is_ok(), star.path.is_ok(), "seed {seed}");
+        let (Ok(first), Ok(best)) = (&connect.path, &star.path) else {
+            continue;
+        };
+        solved += 1;
+        // RRT* starts from RRT-Connect's path, then each entry of its history is cheaper.
+        let history = &star.cost_history;
+        assert!(
+            (history[0].1 - path_length(first)).abs() < 1e-9,
+            "seed {seed}"
+        );
+        assert!(
+            history
+                .windows(2)
+                .all(|w| w[1].1 < w[0].1 && w[1].0 > w[0].0)
+        );
+        let last = history.last().unwrap().1;
+        assert!((last - path_length(best)).abs() < 1e-9, "seed {seed}");
+        assert!(last <= history[0].1);
+        assert_eq!(best.first(), Some(&scene.start));
+        assert_eq!(best.last(), Some(&goal));
+        let mut scratch = EdgeScratch::default();
+        assert!(
+            best.windows(2)
+                .all(|w| world.prove_edge(&w[0], &w[1], &mut scratch).is_free()),
+            "seed {seed}"
+        );
+    }
+    assert_eq!(solved, 5, "RRT-Connect solves every seed within the budget");
+}

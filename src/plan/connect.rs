@@ -7,14 +7,23 @@ use super::nearest::NearestIndex;
 use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, steer};
 use crate::collision::CollisionWorld;
 
-pub fn rrt_connect(
-    world: &CollisionWorld,
+/// The two trees of a bidirectional search, their nodes kept in the run's log.
+pub(super) struct Trees {
+    /// 0 grows from the start, 1 from the goal.
+    pub index: [NearestIndex; 2],
+    pub roots: [u32; 2],
+    /// When the trees met: the start tree's node and the goal tree's node of the free edge
+    /// that joins them.
+    pub joined: Option<(u32, u32)>,
+}
+
+/// Grows two trees from `start` and `goal` until they meet or the iterations are spent.
+pub(super) fn connect_trees(
+    run: &mut SearchRun,
     start: &[f64],
     goal: &[f64],
     config: &PlannerConfig,
-    progress: Option<&Progress>,
-) -> SearchResult {
-    let mut run = SearchRun::new(world, config, progress);
+) -> Trees {
     let dof = run.log.dof;
     let mut trees = [NearestIndex::new(dof), NearestIndex::new(dof)];
     let roots = [
@@ -75,8 +84,23 @@ pub fn rrt_connect(
         }
         active = other;
     }
+    Trees {
+        index: trees,
+        roots,
+        joined,
+    }
+}
 
-    let found = match joined {
+pub fn rrt_connect(
+    world: &CollisionWorld,
+    start: &[f64],
+    goal: &[f64],
+    config: &PlannerConfig,
+    progress: Option<&Progress>,
+) -> SearchResult {
+    let mut run = SearchRun::new(world, config, progress);
+    let trees = connect_trees(&mut run, start, goal, config);
+    let found = match trees.joined {
         Some((start_side, goal_side)) => {
             let mut path = branch(&run.log, &run.log.first_parent, start_side);
             let mut back = branch(&run.log, &run.log.first_parent, goal_side);
@@ -88,7 +112,7 @@ pub fn rrt_connect(
             path.extend(back);
             Ok(path)
         }
-        None => Err(Nearest::in_index(&trees[0], &run.log, goal)),
+        None => Err(Nearest::in_index(&trees.index[0], &run.log, goal)),
     };
     run.finish(found, Vec::new())
 }

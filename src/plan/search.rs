@@ -79,26 +79,6 @@ impl Sampler {
         }
     }
 
-    /// With probability `bias` a point near the goal (half the time the goal itself, else
-    /// uniform in the box of half-width `radius` around it, clipped to the limits); otherwise
-    /// a uniform sample. RRT* needs samples around the goal, not only on it, to find an
-    /// approach when the nearest node's straight extension toward the goal is blocked.
-    pub fn goal_region(&mut self, bias: f64, goal: &[f64], radius: f64, out: &mut Vec<f64>) {
-        if bias > 0.0 && self.rng.random_bool(bias.min(1.0)) {
-            out.clear();
-            if self.rng.random_bool(0.5) {
-                out.extend_from_slice(goal);
-            } else {
-                for (g, [lo, hi]) in goal.iter().zip(&self.limits) {
-                    let v = g + self.rng.random_range(-radius..=radius);
-                    out.push(v.clamp(*lo, *hi));
-                }
-            }
-        } else {
-            self.uniform(out);
-        }
-    }
-
     /// A uniform number in [0, 1), for shortcut positions.
     pub fn unit(&mut self) -> f64 {
         self.rng.random::<f64>()

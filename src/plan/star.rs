@@ -1,14 +1,18 @@
-//! RRT* (Karaman & Frazzoli): choose the cheapest proven-free parent within a shrinking
-//! radius, rewire neighbours through the new node, and keep improving the best path to the
-//! goal until the iteration or time budget is spent (anytime).
+//! RRT* (Karaman & Frazzoli), started bidirectionally: RRT-Connect's two trees until they
+//! meet, joined into one tree from the start; then informed samples, the cheapest
+//! proven-free parent within a shrinking radius and rewiring of neighbours through the new
+//! node improve the path to the goal until the iteration or time budget is spent (anytime).
 
 use std::f64::consts::PI;
 use std::time::Instant;
 
 use super::config::PlannerConfig;
+use super::connect::connect_trees;
 use super::events::{EventLog, NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{Nearest, Progress, Prover, SearchResult, SearchRun, branch, distance, steer};
+use super::search::{
+    Nearest, Progress, Prover, Sampler, SearchResult, SearchRun, branch, distance, steer,
+};
 use crate::collision::CollisionWorld;
 
 /// Volume of the unit ball in `d` dimensions.
@@ -58,7 +62,10 @@ struct StarTree {
 const ROOT: u32 = 0;
 
 impl StarTree {
-    fn new(world: &CollisionWorld, log: &mut EventLog, start: &[f64]) -> Self {
+    /// RRT-Connect's two trees as one tree from the start: the goal tree is re-rooted at its
+    /// node of the joining edge and hung under the start tree's (each parent on that branch
+    /// reversed, logged as rewirings), so every node and proven edge of both trees counts.
+    fn from_trees(world: &CollisionWorld, log: &mut EventLog, joined: (u32, u32)) -> Self {
         let robot = world.robot();
         let dof = robot.dof();
         // γ > 2 (1 + 1/d)^(1/d) (μ(X)/ζ_d)^(1/d); the limit box bounds μ(X_free).
@@ -66,13 +73,39 @@ impl StarTree {
         let volume: f64 = robot.limits().iter().map(|[lo, hi]| hi - lo).product();
         let gamma =
             2.0 * (1.0 + 1.0 / d).powf(1.0 / d) * (volume / unit_ball_volume(dof)).powf(1.0 / d);
+        let n = log.node_count();
+        let mut parents = log.first_parent.clone();
+        let (mut child, mut at) = joined;
+        while at != NO_NODE {
+            let old = parents[at as usize];
+            parents[at as usize] = child;
+            log.add_rewire(at, old, child);
+            (child, at) = (at, old);
+        }
+        let mut children = vec![Vec::new(); n];
+        for (id, p) in parents.iter().enumerate() {
+            if *p != NO_NODE {
+                children[*p as usize].push(id as u32);
+            }
+        }
+        let mut cost = vec![0.0; n];
+        let mut stack = vec![ROOT];
+        while let Some(p) = stack.pop() {
+            for &c in &children[p as usize] {
+                cost[c as usize] =
+                    cost[p as usize] + distance(log.node(p as usize), log.node(c as usize));
+                stack.push(c);
+            }
+        }
         let mut index = NearestIndex::new(dof);
-        index.insert(start, log.add_node(start, NO_NODE, 0));
+        for id in 0..n {
+            index.insert(log.node(id), id as u32);
+        }
         Self {
             index,
-            parents: vec![NO_NODE],
-            cost: vec![0.0],
-            children: vec![Vec::new()],
+            parents,
+            cost,
+            children,
             gamma,
         }
     }
@@ -172,6 +205,96 @@ impl StarTree {
     }
 }
 
+/// Informed sampling (Gammell, Srinivasa & Barfoot): uniform in the part of the limit box
+/// where a path through the sample could be shorter than the best, the prolate hyperspheroid
+/// |x − start| + |x − goal| ≤ c_best.
+struct Informed {
+    centre: Vec<f64>,
+    /// Householder vector mapping the first axis onto the start–goal direction.
+    axis: Vec<f64>,
+    c_min: f64,
+    box_volume: f64,
+    limits: Vec<[f64; 2]>,
+}
+
+/// Draws before an informed sample falls back to a uniform one.
+const INFORMED_ATTEMPTS: usize = 100;
+
+impl Informed {
+    fn new(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Self {
+        let limits = world.robot().limits();
+        let c_min = distance(start, goal);
+        let mut axis: Vec<f64> = start
+            .iter()
+            .zip(goal)
+            .map(|(s, g)| if c_min > 0.0 { (s - g) / c_min } else { 0.0 })
+            .collect();
+        axis[0] += 1.0;
+        Self {
+            centre: start.iter().zip(goal).map(|(s, g)| 0.5 * (s + g)).collect(),
+            axis,
+            c_min,
+            box_volume: limits.iter().map(|[lo, hi]| hi - lo).product(),
+            limits,
+        }
+    }
+
+    fn sample(
+        &self,
+        sampler: &mut Sampler,
+        start: &[f64],
+        goal: &[f64],
+        c_best: f64,
+        out: &mut Vec<f64>,
+    ) {
+        let d = self.centre.len();
+        let c_best = c_best.max(self.c_min);
+        let r1 = 0.5 * c_best;
+        let r2 = 0.5 * (c_best * c_best - self.c_min * self.c_min).sqrt();
+        let volume = unit_ball_volume(d) * r1 * r2.powi(d as i32 - 1);
+        let vv: f64 = self.axis.iter().map(|a| a * a).sum();
+        let mut ball = vec![0.0; d];
+        for _ in 0..INFORMED_ATTEMPTS {
+            if volume >= self.box_volume {
+                // The spheroid is larger than the box: reject uniform samples outside it.
+                sampler.uniform(out);
+                if distance(out, start) + distance(out, goal) <= c_best {
+                    return;
+                }
+                continue;
+            }
+            // Uniform in the unit ball: a Gaussian direction, a radius u^(1/d).
+            for x in ball.iter_mut() {
+                let (u1, u2) = (sampler.unit(), sampler.unit());
+                *x = (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+            }
+            let norm = ball.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let radius = sampler.unit().powf(1.0 / d as f64);
+            for (j, x) in ball.iter_mut().enumerate() {
+                *x *= radius / norm.max(f64::MIN_POSITIVE) * if j == 0 { r1 } else { r2 };
+            }
+            let dot: f64 = self.axis.iter().zip(&ball).map(|(a, x)| a * x).sum();
+            let k = if vv > 1e-18 { 2.0 * dot / vv } else { 0.0 };
+            out.clear();
+            out.extend(
+                self.centre
+                    .iter()
+                    .zip(&ball)
+                    .zip(&self.axis)
+                    .map(|((c, x), a)| c + x - k * a),
+            );
+            if out
+                .iter()
+                .zip(&self.limits)
+                .all(|(v, [lo, hi])| (lo..=hi).contains(&v))
+            {
+                return;
+            }
+        }
+        sampler.uniform(out);
+    }
+}
+
 pub fn rrt_star(
     world: &CollisionWorld,
     start: &[f64],
@@ -181,27 +304,34 @@ pub fn rrt_star(
 ) -> SearchResult {
     let began = Instant::now();
     let mut run = SearchRun::new(world, config, progress);
-    let mut tree = StarTree::new(world, &mut run.log, start);
-    let mut goal_node: Option<u32> = None;
-    let mut cost_history = Vec::new();
-    let mut sample = Vec::with_capacity(run.log.dof);
+    // Bidirectional first: RRT-Connect finds a first path where RRT*'s single tree would
+    // wander, then RRT* improves it within the rest of the budget.
+    let trees = connect_trees(&mut run, start, goal, config);
+    let Some(joined) = trees.joined else {
+        let nearest = Nearest::in_index(&trees.index[0], &run.log, goal);
+        return run.finish(Err(nearest), Vec::new());
+    };
+    let goal_node = trees.roots[1];
+    let mut tree = StarTree::from_trees(world, &mut run.log, joined);
+    // The iteration that joined the trees also made them one.
+    let joined_at = run.log.iterations() - 1;
+    run.log.events[joined_at].rewires_after = run.log.rewires.len() as u32;
+    let mut cost_history = vec![(joined_at as u64, tree.cost[goal_node as usize])];
+    run.best_cost(tree.cost[goal_node as usize]);
 
-    for iteration in 0..config.max_iterations {
+    let informed = Informed::new(world, start, goal);
+    let mut sample = Vec::with_capacity(run.log.dof);
+    for iteration in run.log.iterations() as u64..config.max_iterations {
         if !run.tick() {
             break;
         }
         if let Some(budget) = config.time_budget_ms
-            && goal_node.is_some()
             && began.elapsed().as_secs_f64() * 1e3 > budget
         {
             break;
         }
-        run.sampler.goal_region(
-            config.effective_goal_bias(),
-            goal,
-            config.range,
-            &mut sample,
-        );
+        let best = tree.cost[goal_node as usize];
+        informed.sample(&mut run.sampler, start, goal, best, &mut sample);
         let (near, _) = tree.index.nearest(&sample).expect("the tree has its root");
         let q_near = run.log.node(near as usize).to_vec();
         let (q_new, _) = steer(&q_near, &sample, config.range);
@@ -221,29 +351,14 @@ pub fn rrt_star(
             };
         let new = tree.insert(&mut run.log, &q_new, parent, new_cost);
         tree.rewire(&mut run.prover, &mut run.log, new, &candidates);
-
-        // The goal joins once, as a node; later rewiring improves its parent.
-        let mut reached = false;
-        if goal_node.is_none() {
-            let d_goal = distance(&q_new, goal);
-            if d_goal <= config.range && run.prover.edge(&q_new, goal).is_free() {
-                goal_node = Some(tree.insert(&mut run.log, goal, new, new_cost + d_goal));
-                reached = true;
-            }
+        let best = tree.cost[goal_node as usize];
+        if cost_history.last().is_none_or(|(_, c)| best < *c - 1e-12) {
+            cost_history.push((iteration, best));
+            run.best_cost(best);
         }
-        if let Some(g) = goal_node {
-            let best = tree.cost[g as usize];
-            if cost_history.last().is_none_or(|(_, c)| best < *c - 1e-12) {
-                cost_history.push((iteration, best));
-                run.best_cost(best);
-            }
-        }
-        run.log.record_added(&sample, 0, parent, reached);
+        run.log.record_added(&sample, 0, parent, false);
     }
 
-    let found = match goal_node {
-        Some(g) => Ok(branch(&run.log, &tree.parents, g)),
-        None => Err(Nearest::in_index(&tree.index, &run.log, goal)),
-    };
+    let found = Ok(branch(&run.log, &tree.parents, goal_node));
     run.finish(found, cost_history)
 }
