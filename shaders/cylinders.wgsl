@@ -1,5 +1,6 @@
 // Instanced cylinders: a unit cylinder (radius 1, z from 0 to 1, with caps) stretched
-// between two world points per instance.
+// between two world points per instance. `fs_main` for solid links, `fs_transparent` for
+// translucent ones (drawn sorted, back to front, no depth write).
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -14,7 +15,7 @@ struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) color: vec3<f32>,
+    @location(2) color: vec4<f32>,
 };
 
 @vertex
@@ -35,7 +36,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
     out.clip = globals.view_proj * vec4<f32>(world, 1.0);
     out.world = world;
     out.normal = u * in.normal.x + v * in.normal.y + w * in.normal.z;
-    out.color = srgb_to_linear(in.color.rgb);
+    out.color = vec4<f32>(srgb_to_linear(in.color.rgb), in.color.a);
     return out;
 }
 
@@ -43,5 +44,12 @@ fn vs_main(in: VertexIn) -> VertexOut {
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let n = normalize(in.normal);
     let v = normalize(globals.eye.xyz - in.world);
-    return output(shade(in.color, n, v, 0.3), 1.0);
+    return output(shade(in.color.rgb, n, v, 0.3), 1.0);
+}
+
+@fragment
+fn fs_transparent(in: VertexOut) -> @location(0) vec4<f32> {
+    let n = normalize(in.normal);
+    let v = normalize(globals.eye.xyz - in.world);
+    return output(shade(in.color.rgb, n, v, 0.3), in.color.a);
 }

@@ -26,7 +26,8 @@ use egui::{
 
 use panels::planner::{self, Live};
 use panels::{
-    cspace::CSpacePanel, film::FilmExport, jog::Pendant, plots::Plots, robot::RobotEditor,
+    cspace::CSpacePanel, film::FilmExport, ik::IkPanel, jog::Pendant, plots::Plots,
+    robot::RobotEditor,
 };
 use replay::{Mode, Replay};
 use state::Model;
@@ -36,7 +37,9 @@ use worker::{Job, Worker};
 
 use crate::render::{Frame, OrbitCamera};
 use crate::scene::Scene;
-use crate::view::{SceneView, TreeDisplay, build_frame, default_camera};
+use crate::view::{
+    GOAL_GHOST, START_GHOST, SceneView, TreeDisplay, build_frame, default_camera, ghost_cylinders,
+};
 
 /// What `run` prints when there is no display to open a window on.
 pub const NO_DISPLAY: &str =
@@ -118,6 +121,7 @@ pub struct ArmvizApp {
     robot_editor: RobotEditor,
     pendant: Pendant,
     cspace: CSpacePanel,
+    ik: IkPanel,
     tree_display: TreeDisplay,
     film: FilmExport,
     plots: Plots,
@@ -186,6 +190,7 @@ impl ArmvizApp {
             robot_editor: RobotEditor::new(&model),
             pendant: Pendant::default(),
             cspace: CSpacePanel::default(),
+            ik: IkPanel::default(),
             tree_display: TreeDisplay::default(),
             film: FilmExport::default(),
             plots: Plots {
@@ -453,11 +458,25 @@ impl ArmvizApp {
             .map(|p| p.timeline())
             .unwrap_or_default();
         let shown = timeline.show(self.replay.moment(), &self.model.q);
-        build_frame(&SceneView {
+        let mut frame = build_frame(&SceneView {
             selected_obstacle: self.model.selected,
             tree_display: self.tree_display,
             ..shown.in_scene(&self.model.scene, &self.model.world, self.viewport.camera)
-        })
+        });
+        frame.cylinders.extend(self.ik.ghosts(&self.model));
+        if let Some(plan) = &self.model.plan
+            && self.ik.replay_ghosts
+            && self.replay.mode != Mode::Pose
+        {
+            let mut ends = vec![(plan.scene.start.as_slice(), START_GHOST)];
+            if let Some(goal) = &plan.goal {
+                ends.push((goal.as_slice(), GOAL_GHOST));
+            }
+            frame
+                .cylinders
+                .extend(ghost_cylinders(&self.model.world, &ends));
+        }
+        frame
     }
 
     /// Frames the arm (at the pendant's pose, the start and the pose shown) and the obstacles
@@ -484,6 +503,8 @@ impl ArmvizApp {
             self.fit_view(rect.size());
         }
         if self.has_gpu {
+            // Edits made in the panels this frame show in the ghosts at once.
+            self.ik.refresh(&self.model);
             let frame = self.scene_frame();
             self.viewport.paint(ui, rect, frame);
         }
@@ -568,6 +589,12 @@ impl ArmvizApp {
                 .show(ui, |ui| {
                     panels::obstacles::show(ui, &mut self.model);
                 });
+            self.ik.forget_hover();
+            CollapsingHeader::new("IK solutions")
+                .default_open(false)
+                .show(ui, |ui| {
+                    self.ik.show(ui, &mut self.model);
+                });
             CollapsingHeader::new("Planner")
                 .default_open(true)
                 .show(ui, |ui| {
@@ -592,6 +619,11 @@ impl ArmvizApp {
                 .default_open(true)
                 .show(ui, |ui| {
                     panels::replay::show(ui, &mut self.replay, self.model.plan.as_ref());
+                    ui.checkbox(&mut self.ik.replay_ghosts, "Start and goal ghosts")
+                        .on_hover_text(
+                            "while the tree or the trajectory replays, draw the plan's start \
+                             (green) and goal (pink) as faint arms",
+                        );
                 });
             CollapsingHeader::new("Jog")
                 .default_open(true)

@@ -180,7 +180,18 @@ impl Model {
             return Err(message);
         }
         self.q = clamp_to_limits(&robot, std::mem::take(&mut self.q));
-        self.edit(|scene| scene.robot = robot);
+        // A picked IK solution only means something for the robot it was picked on.
+        let keeps_pick = self
+            .scene
+            .goal_near
+            .as_ref()
+            .is_some_and(|near| robot.within_limits(near));
+        self.edit(|scene| {
+            scene.robot = robot;
+            if !keeps_pick {
+                scene.goal_near = None;
+            }
+        });
         Ok(())
     }
 
@@ -294,6 +305,9 @@ pub struct PlanView {
     pub outcome: Result<Planned, String>,
     /// The search of a failed run, still worth replaying (e.g. an exhausted budget).
     pub failed_search: Option<Box<SearchResult>>,
+    /// The configuration the plan went to (or, failing, was to go to), for the replay's goal
+    /// ghost; `None` when the goal could not be resolved.
+    pub goal: Option<Vec<f64>>,
     /// Tool points of the search's nodes and along the trajectory.
     pub traces: Traces,
     /// The trajectory sampled evenly for the plots.
@@ -325,6 +339,10 @@ impl PlanView {
             (Ok(p), _) => Some(&p.search.log),
             (Err(_), search) => search.as_ref().map(|s| &s.log),
         };
+        let goal = match &outcome {
+            Ok(p) => Some(p.goal.clone()),
+            Err(_) => scene.goal_configuration().ok(),
+        };
         let motion = outcome.as_ref().ok().map(|p| &p.smoothed);
         let traces = Traces::new(&scene.robot, log, motion);
         let curves = match motion {
@@ -342,6 +360,7 @@ impl PlanView {
             scene: planned_scene,
             outcome,
             failed_search,
+            goal,
             traces,
             curves,
             elapsed_ms: began.elapsed().as_secs_f64() * 1e3,

@@ -23,16 +23,17 @@ pub enum GoalError {
     },
 }
 
-/// The goal configuration: the given joints, or the collision-free IK solution nearest `start`.
+/// The goal configuration: the given joints, or the collision-free IK solution nearest `near`
+/// (the start, unless a scene picked a solution).
 pub fn resolve_goal(
     world: &CollisionWorld,
-    start: &[f64],
+    near: &[f64],
     spec: &GoalSpec,
 ) -> Result<Vec<f64>, GoalError> {
     match spec {
         GoalSpec::Joints(q) => Ok(q.clone()),
         GoalSpec::Pose(pose) => {
-            let solutions = solve_ik(world.robot(), pose, start);
+            let solutions = solve_ik(world.robot(), pose, near);
             if solutions.is_empty() {
                 return Err(GoalError::Unreachable);
             }

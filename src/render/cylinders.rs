@@ -1,4 +1,5 @@
-//! Instanced opaque cylinders (robot links, axes rods).
+//! Instanced cylinders (robot links, axes rods): opaque ones in the opaque pass, translucent
+//! ones (ghost arms) sorted back to front after all opaque geometry.
 
 use std::f32::consts::TAU;
 
@@ -30,11 +31,14 @@ struct MeshVertex {
 }
 
 pub(super) struct CylinderRenderer {
-    pipeline: wgpu::RenderPipeline,
+    opaque: wgpu::RenderPipeline,
+    transparent: wgpu::RenderPipeline,
     mesh: InstancedMesh,
-    instance_count: u32,
-    /// Axes converted to rods, kept to reuse its allocation between frames.
-    axes_scratch: Vec<CylinderInstance>,
+    opaque_count: u32,
+    transparent_count: u32,
+    /// Opaque cylinders and axes rods followed by the sorted translucent cylinders, reused
+    /// between frames.
+    scratch: Vec<CylinderInstance>,
 }
 
 impl CylinderRenderer {
@@ -48,21 +52,34 @@ impl CylinderRenderer {
             buffer_layout::<MeshVertex>(wgpu::VertexStepMode::Vertex, &MESH_ATTRIBUTES),
             buffer_layout::<CylinderInstance>(wgpu::VertexStepMode::Instance, &INSTANCE_ATTRIBUTES),
         ];
-        let pipeline = PipelineSpec {
-            buffers: &buffers,
-            cull_mode: Some(wgpu::Face::Back),
-            depth: Some(Depth {
-                write: true,
-                compare: wgpu::CompareFunction::Less,
-            }),
-            ..ctx.spec("cylinders", &shader)
-        }
-        .build(ctx.device);
+        // Translucent cylinders test depth but do not write it, so those behind still blend
+        // in; back faces stay culled so a cylinder blends over the scene once, not twice.
+        let pipeline = |label: &str, fragment_entry: &str, write: bool, blend| {
+            PipelineSpec {
+                buffers: &buffers,
+                fragment_entry,
+                cull_mode: Some(wgpu::Face::Back),
+                depth: Some(Depth {
+                    write,
+                    compare: wgpu::CompareFunction::Less,
+                }),
+                blend,
+                ..ctx.spec(label, &shader)
+            }
+            .build(ctx.device)
+        };
         Self {
-            pipeline,
+            opaque: pipeline("opaque cylinders", "fs_main", true, None),
+            transparent: pipeline(
+                "transparent cylinders",
+                "fs_transparent",
+                false,
+                Some(wgpu::BlendState::ALPHA_BLENDING),
+            ),
             mesh: InstancedMesh::new(ctx.device, "cylinder", &verts, &idx),
-            instance_count: 0,
-            axes_scratch: Vec::new(),
+            opaque_count: 0,
+            transparent_count: 0,
+            scratch: Vec::new(),
         }
     }
 
@@ -72,23 +89,38 @@ impl CylinderRenderer {
         queue: &wgpu::Queue,
         cylinders: &[CylinderInstance],
         axes: &[AxesInstance],
+        eye: Vec3,
     ) {
-        self.axes_scratch.clear();
-        self.axes_scratch.extend(axes.iter().flat_map(axes_rods));
-        self.mesh.write(
-            device,
-            queue,
-            &[
-                bytemuck::cast_slice(cylinders),
-                bytemuck::cast_slice(&self.axes_scratch),
-            ],
-        );
-        self.instance_count = (cylinders.len() + self.axes_scratch.len()) as u32;
+        self.scratch.clear();
+        self.scratch
+            .extend(cylinders.iter().filter(|c| !c.is_transparent()));
+        self.scratch.extend(axes.iter().flat_map(axes_rods));
+        let opaque = self.scratch.len();
+        self.scratch
+            .extend(cylinders.iter().filter(|c| c.is_transparent()));
+        sort_back_to_front(&mut self.scratch[opaque..], eye);
+        self.mesh
+            .write(device, queue, &[bytemuck::cast_slice(&self.scratch)]);
+        self.opaque_count = opaque as u32;
+        self.transparent_count = (self.scratch.len() - opaque) as u32;
     }
 
-    pub(super) fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
-        self.mesh.draw(pass, &self.pipeline, 0..self.instance_count);
+    pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.mesh.draw(pass, &self.opaque, 0..self.opaque_count);
     }
+
+    pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let start = self.opaque_count;
+        let transparent = start..start + self.transparent_count;
+        self.mesh.draw(pass, &self.transparent, transparent);
+    }
+}
+
+/// Farthest midpoint first: exact for cylinders apart from each other, and for the short links
+/// of an arm an overlap is drawn in a plausible order.
+fn sort_back_to_front(cylinders: &mut [CylinderInstance], eye: Vec3) {
+    let distance = |c: &CylinderInstance| ((c.p0 + c.p1) * 0.5).distance_squared(eye);
+    cylinders.sort_by(|a, b| distance(b).total_cmp(&distance(a)));
 }
 
 /// The three coloured rods of a coordinate frame.
@@ -172,5 +204,19 @@ mod tests {
             let n = Vec3::from(verts[tri[0] as usize].normal);
             assert!(face_normal.dot(n) > 0.0, "triangle {tri:?} winds inwards");
         }
+    }
+
+    #[test]
+    fn translucent_cylinders_sort_far_to_near() {
+        let eye = Vec3::new(0.0, -5.0, 0.0);
+        let mut rods: Vec<CylinderInstance> = [0.0, 3.0, -2.0, 1.0]
+            .map(|y| {
+                let p = Vec3::new(0.0, y, 0.0);
+                CylinderInstance::new(p - Vec3::Z, p + Vec3::Z, 0.1, [1.0, 1.0, 1.0, 0.5])
+            })
+            .to_vec();
+        sort_back_to_front(&mut rods, eye);
+        let ys: Vec<f32> = rods.iter().map(|c| c.p0.y).collect();
+        assert_eq!(ys, [3.0, 1.0, 0.0, -2.0]);
     }
 }

@@ -13,8 +13,9 @@ use super::camera::OrbitCamera;
 /// sRGB-encoded red, green, blue and straight alpha, each 0..=1.
 pub type Rgba = [f32; 4];
 
-/// A solid cylinder with flat caps from `p0` to `p1`. Always drawn opaque (alpha ignored);
-/// a highlighted link is just another colour.
+/// A solid cylinder with flat caps from `p0` to `p1`; `color[3] < 1` makes it translucent
+/// (drawn after opaque geometry, sorted back to front by midpoint, depth-tested without
+/// writing depth), e.g. for ghost arms. A highlighted link is just another colour.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct CylinderInstance {
@@ -32,6 +33,10 @@ impl CylinderInstance {
             p1,
             color,
         }
+    }
+
+    pub fn is_transparent(&self) -> bool {
+        self.color[3] < 1.0
     }
 }
 

@@ -175,7 +175,7 @@ impl SceneRenderer {
         self.globals.write(queue, &globals);
 
         self.cylinders
-            .prepare(device, queue, &frame.cylinders, &frame.axes);
+            .prepare(device, queue, &frame.cylinders, &frame.axes, eye);
         self.spheres.prepare(device, queue, &frame.spheres, eye);
         self.lines.prepare(device, queue, &frame.lines);
         self.grid.prepare(queue, frame.grid.as_ref());
@@ -196,14 +196,17 @@ impl SceneRenderer {
     }
 
     /// Records the draws of the frame last prepared. Order matters: opaque geometry first
-    /// (depth writes on), then the blended floor/grid and transparent spheres back to front
-    /// (depth test only), then markers on top of everything.
+    /// (depth writes on), then the blended floor/grid, translucent cylinders and transparent
+    /// spheres, each back to front (depth test only), then markers on top of everything.
+    /// Translucent cylinders go before the balls: a colliding ghost arm reaches inside a ball,
+    /// whose front shell must then blend over it.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_bind_group(0, &self.globals.bind_group, &[]);
-        self.cylinders.paint(pass);
+        self.cylinders.paint_opaque(pass);
         self.spheres.paint_opaque(pass);
         self.lines.paint(pass);
         self.grid.paint(pass);
+        self.cylinders.paint_transparent(pass);
         self.spheres.paint_transparent(pass);
         self.markers.paint(pass);
     }

@@ -194,6 +194,53 @@ fn transparent_sphere_blends_over_opaque_cylinder() {
 }
 
 #[test]
+fn translucent_cylinder_blends_over_opaque_sphere() {
+    let camera = side_camera();
+    let ball = SphereInstance::new(Vec3::ZERO, 0.4, [0.1, 0.2, 0.95, 1.0]);
+    // In front of the ball (towards the camera on +x), across the view's centre.
+    let ghost = CylinderInstance::new(
+        Vec3::new(0.8, -1.0, 0.0),
+        Vec3::new(0.8, 1.0, 0.0),
+        0.1,
+        [0.95, 0.1, 0.1, 0.4],
+    );
+    let opaque_red = CylinderInstance {
+        color: [0.95, 0.1, 0.1, 1.0],
+        ..ghost
+    };
+    let frame_with = |cylinders: Vec<_>| Frame {
+        cylinders,
+        spheres: vec![ball],
+        ..bare_frame(camera)
+    };
+    let centre = Vec2::new(80.0, 60.0);
+    let Some(both) = render(&frame_with(vec![ghost]), 160, 120) else {
+        return;
+    };
+    let ball_only = render(&frame_with(vec![]), 160, 120).unwrap();
+    let solid = render(&frame_with(vec![opaque_red]), 160, 120).unwrap();
+    let (p, s, c) = (
+        px(&both, centre),
+        px(&ball_only, centre),
+        px(&solid, centre),
+    );
+    // Red rises from the ball's towards the solid cylinder's, blue falls from the ball's
+    // towards the cylinder's: strictly between, on both channels.
+    for k in [0, 2] {
+        let (lo, hi) = (s[k].min(c[k]), s[k].max(c[k]));
+        assert!(
+            p[k] > lo + 20 && p[k] + 20 < hi,
+            "channel {k}: blend {p:?} must lie between ball {s:?} and cylinder {c:?}"
+        );
+    }
+    // Away from the cylinder the ball is untouched.
+    let below = camera
+        .project(Vec3::new(0.0, 0.0, -0.3), Vec2::new(160.0, 120.0))
+        .unwrap();
+    assert!(delta(px(&both, below), px(&ball_only, below)) <= 1);
+}
+
+#[test]
 fn transparent_spheres_are_sorted_whatever_the_order() {
     let camera = side_camera();
     let near = SphereInstance::new(Vec3::new(0.6, 0.1, 0.0), 0.4, [0.95, 0.2, 0.1, 0.5]);

@@ -168,6 +168,7 @@ pub struct GoalFile {
     pub q: Option<Spanned<Vec<f64>>>,
     pub target: Option<Spanned<i64>>,
     pub pose: Option<Spanned<PoseFile>>,
+    pub near: Option<Spanned<Vec<f64>>>,
 }
 
 #[derive(Debug, Deserialize, Serialize)]

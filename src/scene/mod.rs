@@ -113,6 +113,9 @@ pub struct Scene {
     pub obstacles: Vec<Ball>,
     pub start: Vec<f64>,
     pub goal: Option<Goal>,
+    /// With a target or pose goal: the planner goes to its IK solution nearest this
+    /// configuration (free ones only); `None`: nearest the start.
+    pub goal_near: Option<Vec<f64>>,
     pub planner: PlannerConfig,
     pub trajectory: TrajectorySettings,
     /// The floor and self-collision (`[world]`); balls-only is the seed's model.

@@ -8,7 +8,7 @@ use crate::plan::{
     Failure, GoalError, GoalSpec, PlannerConfig, Progress, Prover, SHORTCUT_ROUNDS, Sampler,
     SearchResult, resolve_goal, search_reporting, shorten,
 };
-use crate::robot::touch_pose;
+use crate::robot::{Pose, touch_pose};
 use crate::traj::{Smoothed, SmoothingOptions, TrajError, smooth_proven};
 
 /// Rounds of waypoint insertion before smoothing falls back to stopping at each waypoint.
@@ -55,16 +55,32 @@ pub struct Planned {
 }
 
 impl Scene {
-    /// The goal configuration the planner should reach.
+    /// The tool pose the goal asks for: the target's touch pose, the goal pose, or where a
+    /// joint goal puts the tool; `None` without a goal.
+    pub fn goal_pose(&self) -> Option<Pose> {
+        Some(match self.goal.as_ref()? {
+            Goal::Joints(q) => self.robot.tool_pose(q),
+            Goal::Target(k) => touch_pose(self.obstacles[*k].center),
+            Goal::Pose(p) => *p,
+        })
+    }
+
+    /// What the IK solutions of a target or pose goal are sorted by: [`Scene::goal_near`],
+    /// else the start.
+    pub fn goal_reference(&self) -> &[f64] {
+        self.goal_near.as_deref().unwrap_or(&self.start)
+    }
+
+    /// The goal configuration the planner should reach: a joint goal itself, else the free IK
+    /// solution nearest [`Self::goal_reference`].
     pub fn goal_configuration(&self) -> Result<Vec<f64>, PlanFailure> {
         let world = self.collision_world();
         let spec = match &self.goal {
             None => return Err(PlanFailure::NoGoal),
             Some(Goal::Joints(q)) => GoalSpec::Joints(q.clone()),
-            Some(Goal::Target(k)) => GoalSpec::Pose(touch_pose(self.obstacles[*k].center)),
-            Some(Goal::Pose(p)) => GoalSpec::Pose(*p),
+            Some(_) => GoalSpec::Pose(self.goal_pose().expect("a goal")),
         };
-        resolve_goal(&world, &self.start, &spec).map_err(|e| {
+        resolve_goal(&world, self.goal_reference(), &spec).map_err(|e| {
             let what = match &self.goal {
                 Some(Goal::Target(k)) => {
                     let c = self.obstacles[*k].center;
@@ -80,7 +96,12 @@ impl Scene {
                     format!("{what} is unreachable: no IK solution within the joint limits")
                 }
                 GoalError::AllSolutionsCollide { solutions, failure } => format!(
-                    "{what}: all {solutions} IK solutions collide; nearest the start: {}",
+                    "{what}: all {solutions} IK solutions collide; nearest the {}: {}",
+                    if self.goal_near.is_some() {
+                        "chosen solution"
+                    } else {
+                        "start"
+                    },
                     failure.describe(Some(&world))
                 ),
             })

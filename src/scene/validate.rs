@@ -396,6 +396,17 @@ pub fn scene_from_file(
         Some(g) => Some(goal(src, g, &robot, obstacles.len())?),
         None => None,
     };
+    let goal_near = match file.goal.as_ref().and_then(|g| g.get_ref().near.as_ref()) {
+        Some(near) if matches!(goal, Some(Goal::Joints(_))) => {
+            return Err(src.at(
+                near,
+                Field::GoalNear,
+                "picks among the IK solutions of a `target` or `pose`; a `q` goal has none",
+            ));
+        }
+        Some(near) => Some(joint_vector(src, near, Field::GoalNear, &robot)?),
+        None => None,
+    };
     let trajectory = trajectory(src, file.trajectory.as_ref(), robot.dof())?;
     Ok(Scene {
         name: file.name.unwrap_or_else(|| "scene".to_string()),
@@ -404,6 +415,7 @@ pub fn scene_from_file(
         obstacles,
         start,
         goal,
+        goal_near,
         planner: planner(src, file.planner.as_ref())?,
         trajectory,
         world: world(src, file.world.as_ref())?,

@@ -133,7 +133,16 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
         start: Some(unspanned(StartFile {
             q: unspanned(scene.start.clone()),
         })),
-        goal: scene.goal.as_ref().map(|g| unspanned(goal_file(g))),
+        goal: scene.goal.as_ref().map(|g| {
+            unspanned(GoalFile {
+                // A joint goal has no solutions to pick among.
+                near: match g {
+                    Goal::Joints(_) => None,
+                    _ => scene.goal_near.clone().map(unspanned),
+                },
+                ..goal_file(g)
+            })
+        }),
         planner: Some(planner_file(&scene.planner)),
         trajectory: Some(trajectory_file(&scene.trajectory)),
         world: Some(WorldFile {
@@ -211,6 +220,45 @@ mod tests {
         assert!(
             jerky.ends_with("trajectory.j_max: limits jerk only with method = \"time-optimal\""),
             "{jerky}"
+        );
+    }
+
+    #[test]
+    fn a_picked_ik_solution_reads_back_and_is_the_goal() {
+        let mut scene = builtin_scene("seed").expect("built in");
+        let pose = scene.goal_pose().expect("the seed has a goal");
+        let solutions = crate::robot::solve_ik(&scene.robot, &pose, &scene.start);
+        let world = scene.collision_world();
+        let default = scene
+            .goal_configuration()
+            .expect("the seed's goal resolves");
+        assert_eq!(default, solutions[0], "nearest the start without a pick");
+        let other = solutions
+            .iter()
+            .find(|q| **q != default && !world.check(q).collides())
+            .expect("the seed's target has another free solution")
+            .clone();
+        scene.goal_near = Some(other.clone());
+        reads_back(&scene);
+        assert_eq!(scene.goal_configuration().expect("resolves"), other);
+        assert_eq!(
+            scene.goal,
+            Some(Goal::Target(2)),
+            "the target stays the goal"
+        );
+
+        // A joint goal has no solutions to pick: not written, and refused when read.
+        scene.goal = Some(Goal::Joints(other.clone()));
+        let text = scene_toml(&scene).expect("encodes");
+        assert!(!text.contains("near"), "{text}");
+        let with_near = text.replacen("[goal]\n", "[goal]\nnear = [0, 0, 0, 0, 0, 0]\n", 1);
+        assert_ne!(with_near, text);
+        let error = Scene::parse(&with_near, "s.toml", None)
+            .expect_err("near with q")
+            .to_string();
+        assert!(
+            error.contains("goal.near: picks among the IK solutions"),
+            "{error}"
         );
     }
 

@@ -72,7 +72,7 @@ pub fn build_frame(view: &SceneView) -> Frame {
     frame
 }
 
-fn vec3(p: &nalgebra::Point3<f64>) -> Vec3 {
+pub(super) fn vec3(p: &nalgebra::Point3<f64>) -> Vec3 {
     Vec3::new(p.x as f32, p.y as f32, p.z as f32)
 }
 

@@ -7,12 +7,15 @@
 //! [`crate::render::Frame`]. The window, `armviz snapshot` and the films all go through here,
 //! so they draw the same picture; this is the one layer that knows both the scene types and
 //! the renderer's. [`CSpaceSlice`] and [`SliceOverlay`] are the same moment seen in a plane of
-//! two joints, for the window's C-space panel and `armviz cspace`.
+//! two joints, for the window's C-space panel and `armviz cspace`. [`goal_solutions`] and
+//! [`ghost_cylinders`] are the goal's IK solutions and other configurations as translucent
+//! ghost arms over that picture.
 
 mod cspace;
 mod cspace_overlay;
 mod draw;
 mod film;
+mod ghosts;
 mod timeline;
 mod tree;
 
@@ -23,6 +26,10 @@ pub use cspace::{CSpaceSlice, MAX_SLICE_SIZE, SlicePlane, most_moved_joints};
 pub use cspace_overlay::{SliceEdge, SliceMarks, SliceOverlay, UnitPoint};
 pub use draw::{SceneView, build_frame};
 pub use film::{Film, FilmError};
+pub use ghosts::{
+    COLLIDING_GHOST, FREE_GHOST, GOAL_GHOST, IkSolution, START_GHOST, ghost_cylinders,
+    goal_solutions, solution_ghosts,
+};
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};
 pub use tree::{Extension, Marks, TreeDisplay, TreeGeometry, TreeStep};
 

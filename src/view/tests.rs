@@ -239,3 +239,87 @@ fn the_overlay_projects_every_tree_edge_the_path_and_the_trajectory() {
     assert_eq!(overlay.trajectory.len(), TRAIL_POINTS + 1);
     assert_eq!(overlay.pose, Some(plane.unit(&playing.q)));
 }
+
+#[test]
+fn ghosts_are_translucent_arms_one_per_solution_coloured_by_collision() {
+    let scene = &seed_with_a_blocked_elbow();
+    let world = scene.collision_world();
+    let pose = scene.goal_pose().expect("the seed has a goal");
+    let expected = crate::robot::solve_ik(&scene.robot, &pose, &scene.start);
+    let solutions = goal_solutions(scene, &world);
+    assert_eq!(
+        solutions.iter().map(|s| &s.q).collect::<Vec<_>>(),
+        expected.iter().collect::<Vec<_>>()
+    );
+    let moving = scene
+        .robot
+        .cylinders
+        .iter()
+        .filter(|c| c.frame != 0)
+        .count();
+    let ghosts = solution_ghosts(&world, &solutions, None);
+    assert_eq!(
+        ghosts.len(),
+        solutions.len() * moving,
+        "one arm per solution"
+    );
+    assert!(ghosts.iter().all(|c| c.is_transparent()));
+    let rgb = |c: [f32; 4]| [c[0], c[1], c[2]];
+    for (solution, arm) in solutions.iter().zip(ghosts.chunks(moving)) {
+        let want = if solution.collides() {
+            COLLIDING_GHOST
+        } else {
+            FREE_GHOST
+        };
+        assert!(arm.iter().all(|c| c.color == want), "{:?}", solution.q);
+        assert_eq!(
+            rgb(want) == rgb(palette::COLLISION),
+            solution.report.collides()
+        );
+    }
+    // The ball at one elbow blocks some solutions, not all: the test sees both colours.
+    assert!(solutions.iter().any(|s| s.collides()));
+    assert!(solutions.iter().any(|s| !s.collides()));
+    // Solution 2's ghost is the arm posed there, cylinder for cylinder (the column left out).
+    let shown = Shown {
+        q: solutions[1].q.clone(),
+        tree: None,
+        path: None,
+        trail: None,
+    };
+    let frame = build_frame(&shown.in_scene(scene, &world, default_camera()));
+    let posed: Vec<_> = frame
+        .cylinders
+        .iter()
+        .zip(&scene.robot.cylinders)
+        .filter(|(_, slot)| slot.frame != 0)
+        .map(|(c, _)| (c.p0, c.p1, c.radius))
+        .collect();
+    let ghost: Vec<_> = ghosts[moving..2 * moving]
+        .iter()
+        .map(|c| (c.p0, c.p1, c.radius))
+        .collect();
+    assert_eq!(posed, ghost);
+    // A highlighted ghost is more solid, in the same colour.
+    let lit = solution_ghosts(&world, &solutions, Some(2));
+    let (plain, bright) = (ghosts[2 * moving].color, lit[2 * moving].color);
+    assert_eq!(rgb(plain), rgb(bright));
+    assert!(bright[3] > plain[3] && bright[3] < 1.0);
+    // Configurations of the wrong length draw nothing rather than panic.
+    assert!(ghost_cylinders(&world, &[(&[0.0; 3][..], START_GHOST)]).is_empty());
+}
+
+/// The seed with a ball where its last IK solution puts the elbow: that branch (with its wrist
+/// flipped or not) collides, the others stay free.
+fn seed_with_a_blocked_elbow() -> Scene {
+    let mut scene = builtin_scene("seed").expect("built in");
+    let pose = scene.goal_pose().expect("the seed has a goal");
+    let solutions = crate::robot::solve_ik(&scene.robot, &pose, &scene.start);
+    let last = solutions.last().expect("the target is reachable");
+    let elbow = scene.robot.fk(last)[2].translation.vector;
+    scene.obstacles.push(crate::collision::Ball {
+        center: [elbow.x, elbow.y, elbow.z],
+        radius: 0.05,
+    });
+    scene
+}

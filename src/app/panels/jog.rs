@@ -196,10 +196,9 @@ impl Pendant {
     }
 }
 
-/// Colliding pairs as the pendant names them.
 /// What the pose collides with, in one line: the first contact named in full (ball, floor or
 /// the arm's own pair), and how many more there are.
-fn contacts(report: &CheckReport, robot: &Robot) -> String {
+pub(super) fn contacts(report: &CheckReport, robot: &Robot) -> String {
     let Some(first) = report.violations.first() else {
         return String::new();
     };
@@ -234,7 +233,10 @@ fn set_goal(model: &mut Model) -> Option<Message> {
         _ => None,
     };
     let q = model.q.clone();
-    model.edit(|s| s.goal = Some(Goal::Joints(q)));
+    model.edit(|s| {
+        s.goal = Some(Goal::Joints(q));
+        s.goal_near = None;
+    });
     let mut said = Vec::new();
     let mut start_hits = false;
     let goal = model.check();

@@ -5,6 +5,7 @@ pub mod dialogs;
 pub mod files;
 pub mod film;
 pub mod help;
+pub mod ik;
 pub mod jog;
 pub mod obstacles;
 pub mod planner;

@@ -28,7 +28,11 @@ pub fn show(ui: &mut Ui, model: &mut Model) {
         .show(ui, |ui| list(ui, model))
         .inner;
     match action {
-        Some(ListAction::Target(k)) => model.edit(|s| s.goal = Some(Goal::Target(k))),
+        Some(ListAction::Target(k)) => model.edit(|s| {
+            // A solution picked for the former goal says nothing about this one.
+            s.goal = Some(Goal::Target(k));
+            s.goal_near = None;
+        }),
         Some(ListAction::Remove(k)) => model.remove_obstacle(k),
         None => {}
     }

@@ -14,6 +14,7 @@ use scratch::scratch;
 
 mod cspace;
 mod film;
+mod ghosts;
 mod honesty;
 mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]

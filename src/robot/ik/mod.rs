@@ -2,6 +2,7 @@
 //! damped-least-squares solver with restarts. Both return every solution found within the
 //! joint limits, nearest to a reference configuration first.
 
+mod branch;
 mod closed_form;
 mod numeric;
 
@@ -9,6 +10,7 @@ use std::f64::consts::TAU;
 
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
+pub use branch::{Branch, Elbow, Shoulder, puma_branch};
 pub use closed_form::puma_closed_form_applies;
 pub use numeric::{NumericIkOptions, solve_numeric};
 
