@@ -65,11 +65,13 @@ impl IkPanel {
         }
     }
 
+    #[cfg(test)]
     pub fn solutions(&self) -> &[IkSolution] {
         &self.solutions
     }
 
     /// Index of the solution the planner goes to, if it is among them.
+    #[cfg(test)]
     pub fn current(&self) -> Option<usize> {
         self.current
     }
