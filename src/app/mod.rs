@@ -504,7 +504,9 @@ impl ArmvizApp {
         }
         if self.has_gpu {
             // Edits made in the panels this frame show in the ghosts at once.
-            self.ik.refresh(&self.model);
+            if self.ik.draws_ghosts() {
+                self.ik.refresh(&self.model);
+            }
             let frame = self.scene_frame();
             self.viewport.paint(ui, rect, frame);
         }

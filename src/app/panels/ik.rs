@@ -76,6 +76,12 @@ impl IkPanel {
         self.current
     }
 
+    /// True when [`Self::ghosts`] draws anything: only then does the 3D view need the
+    /// solutions kept up to date (a numerically solved robot takes a while for each).
+    pub fn draws_ghosts(&self) -> bool {
+        self.show_ghosts || self.hovered.is_some() || self.selected.is_some()
+    }
+
     /// The ghost arms the 3D view draws: all solutions with "Show ghosts", else only the one
     /// the pointer is on or that is selected.
     pub fn ghosts(&self, model: &Model) -> Vec<CylinderInstance> {

@@ -8,7 +8,7 @@ use crate::app::replay::Mode;
 use crate::collision::Ball;
 use crate::robot::solve_ik;
 use crate::scene::{Goal, Scene};
-use crate::view::{GOAL_GHOST, START_GHOST};
+use crate::view::{COLLIDING_GHOST, FREE_GHOST, GOAL_GHOST, START_GHOST};
 
 /// The seed with a ball at the elbow of its last IK solution, so that some solutions collide.
 fn seed_with_a_blocked_elbow() -> Scene {
@@ -168,6 +168,18 @@ fn ghosts_are_off_until_asked_for_and_a_hovered_row_lights_its_own() {
     for (solution, arm) in h.state().ik.solutions().iter().zip(all.chunks(moving)) {
         assert_eq!(arm[0].color, solution.ghost_color(false));
     }
+    assert!(all.iter().any(|c| c.color == COLLIDING_GHOST));
+
+    // With the section closed the ghosts still follow edits: the blocking ball removed, every
+    // arm is free.
+    h.get_by_label("IK solutions").click();
+    h.run();
+    let ball = h.state().model.scene.obstacles.len() - 1;
+    h.state_mut().model.remove_obstacle(ball);
+    h.run();
+    let all = translucent(&h);
+    assert_eq!(all.len(), n * moving);
+    assert!(all.iter().all(|c| c.color == FREE_GHOST));
 }
 
 #[test]
