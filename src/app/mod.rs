@@ -140,8 +140,8 @@ pub struct ArmvizApp {
     recover: Option<PathBuf>,
     /// Asking whether to drop unsaved changes, and for what.
     confirm: Option<Discard>,
-    /// Asking whether an export may replace the file that is there.
-    overwrite: Option<(panels::files::Export, PathBuf)>,
+    /// Asking whether a save or an export may replace the file that is there.
+    overwrite: Option<(panels::files::Replacing, PathBuf)>,
     quit_confirmed: bool,
     /// False when eframe gave no wgpu render state (the 3D view then says so).
     has_gpu: bool,

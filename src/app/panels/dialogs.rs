@@ -1,5 +1,5 @@
 //! The modal dialogs: recovering an autosave at start, unsaved changes on quit, open and
-//! new, and an export about to replace a file.
+//! new, and a save or export about to replace a file.
 
 use egui::{Id, Modal};
 
@@ -39,14 +39,14 @@ pub fn show(
     if let Some(discard) = app.confirm.clone() {
         unsaved_changes(ctx, app, discard);
     }
-    if let Some((export, path)) = app.overwrite.clone() {
+    if let Some((what, path)) = app.overwrite.clone() {
         Modal::new(Id::unique("replace file")).show(ctx, |ui| {
             ui.heading("Replace the file?");
             ui.label(format!("{} exists already.", files::full(&path)));
             ui.horizontal(|ui| {
                 if ui.button("Replace").clicked() {
                     app.overwrite = None;
-                    super::files::write_export(app, export, &path, render_state);
+                    super::files::replace(app, what, &path, render_state);
                 }
                 if ui
                     .button("Cancel")

@@ -1,6 +1,7 @@
 //! The file bar: one path field with New / Open / Save, undo and redo, and the exports.
-//! Exports go next to the scene path with their own extension (seed.toml → seed.csv), asking
-//! before they replace a file; the status names files by their full path.
+//! Exports go next to the scene path with their own extension (seed.toml → seed.csv). A save
+//! to a file other than the scene's own, and every export, ask before they replace a file;
+//! the status names files by their full path.
 
 use std::path::{Path, PathBuf};
 
@@ -110,6 +111,29 @@ impl Export {
     }
 }
 
+/// A write that asks before it replaces a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Replacing {
+    /// Saving the scene to a file that is not the one it came from.
+    Scene,
+    Export(Export),
+}
+
+/// Carries out a write the user agreed may replace `path`.
+pub fn replace(
+    app: &mut ArmvizApp,
+    what: Replacing,
+    path: &Path,
+    render_state: Option<&egui_wgpu::RenderState>,
+) {
+    match what {
+        Replacing::Scene => {
+            save_to(app, path);
+        }
+        Replacing::Export(export) => write_export(app, export, path, render_state),
+    }
+}
+
 /// Exports now, or asks first when the file exists already.
 fn ask_or_export(
     app: &mut ArmvizApp,
@@ -123,7 +147,7 @@ fn ask_or_export(
         return;
     }
     match export_path(app, export.extension()) {
-        Ok(path) if path.exists() => app.overwrite = Some((export, path)),
+        Ok(path) if path.exists() => app.overwrite = Some((Replacing::Export(export), path)),
         Ok(path) => write_export(app, export, &path, render_state),
         Err(e) => app.error(e),
     }
@@ -200,12 +224,27 @@ pub fn new_now(app: &mut ArmvizApp) {
     app.info(format!("new scene from the built-in `{NEW_SCENE}`"));
 }
 
-/// Saves to the path field; true on success.
-pub fn save(app: &mut ArmvizApp) -> bool {
+/// Saves to the path field, asking first when that is an existing file other than the
+/// scene's own.
+pub fn save(app: &mut ArmvizApp) {
     match scene_path(app) {
-        Ok(path) => save_to(app, &path),
-        Err(e) => report(app, Err(e)),
+        Ok(path) if path.exists() && !is_own_file(app, &path) => {
+            app.overwrite = Some((Replacing::Scene, path));
+        }
+        Ok(path) => {
+            save_to(app, &path);
+        }
+        Err(e) => {
+            report(app, Err(e));
+        }
     }
+}
+
+/// Whether `path` is the file the scene came from or was last saved to.
+fn is_own_file(app: &ArmvizApp, path: &Path) -> bool {
+    app.model.path.as_deref().is_some_and(|own| {
+        own == path || matches!((own.canonicalize(), path.canonicalize()), (Ok(a), Ok(b)) if a == b)
+    })
 }
 
 /// Saves to `path`, which becomes the scene's file; true on success.

@@ -357,6 +357,42 @@ fn an_export_asks_before_replacing_a_file_and_names_it_in_full() {
 }
 
 #[test]
+fn saving_over_another_existing_file_asks_and_saving_the_own_file_does_not() {
+    let dir = scratch("save-replace");
+    let other = dir.join("other.toml");
+    std::fs::write(&other, "mine").expect("writes");
+    let mut h = harness(seed());
+    h.run();
+    h.get_by_label("Path")
+        .set_text_value_accesskit(&other.display().to_string());
+    h.get_by_label("Save").click();
+    h.run();
+    assert!(h.query_by_label("Replace the file?").is_some(), "it asks");
+    h.get_by_label("Cancel, keep the file").click();
+    h.run();
+    assert_eq!(
+        std::fs::read_to_string(&other).ok().as_deref(),
+        Some("mine")
+    );
+
+    h.get_by_label("Save").click();
+    h.run();
+    h.get_by_label("Replace").click();
+    h.run();
+    let saved = std::fs::read_to_string(&other).expect("written");
+    assert!(saved.contains("[goal]"), "replaced by the scene: {saved}");
+
+    // Now it is the scene's own file: saving again does not ask.
+    std::fs::write(&other, "edited elsewhere").expect("writes");
+    h.get_by_label("Save").click();
+    h.run();
+    assert!(h.query_by_label("Replace the file?").is_none());
+    let saved = std::fs::read_to_string(&other).expect("written");
+    assert!(saved.contains("[goal]"), "saved without asking");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn f1_opens_the_help_and_the_frame_time_readout_counts() {
     let mut h = harness(seed());
     h.run();
