@@ -1,5 +1,5 @@
 //! GPU buffers the primitive renderers share: growing instance buffers, a uniform with its
-//! bind group, and an indexed mesh drawn instanced.
+//! bind group, an indexed mesh drawn instanced, and that mesh drawn opaque then blended.
 
 use std::ops::Range;
 
@@ -169,5 +169,71 @@ impl InstancedMesh {
         pass.set_vertex_buffer(1, self.instances.buffer.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint16);
         pass.draw_indexed(0..self.index_count, 0, range);
+    }
+}
+
+/// Sorts by decreasing `depth`, keeping the order of equals.
+pub(super) fn sort_farthest_first<T>(items: &mut [T], depth: impl Fn(&T) -> f32) {
+    items.sort_by(|a, b| depth(b).total_cmp(&depth(a)));
+}
+
+/// An instanced mesh whose opaque instances are drawn with one pipeline in the opaque pass and
+/// whose translucent ones, sorted farthest first, with another after all opaque geometry, so
+/// each blends over everything behind it.
+pub(super) struct OpaqueThenBlended<T> {
+    opaque: wgpu::RenderPipeline,
+    blended: wgpu::RenderPipeline,
+    mesh: InstancedMesh,
+    opaque_count: u32,
+    blended_count: u32,
+    /// The opaque instances followed by the sorted translucent ones, reused between frames.
+    scratch: Vec<T>,
+}
+
+impl<T: Pod> OpaqueThenBlended<T> {
+    pub(super) fn new(
+        opaque: wgpu::RenderPipeline,
+        blended: wgpu::RenderPipeline,
+        mesh: InstancedMesh,
+    ) -> Self {
+        Self {
+            opaque,
+            blended,
+            mesh,
+            opaque_count: 0,
+            blended_count: 0,
+            scratch: Vec::new(),
+        }
+    }
+
+    /// Uploads `opaque` and then `blended`, the latter sorted by decreasing `depth` (any
+    /// monotone measure of distance from the eye).
+    pub(super) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        opaque: impl IntoIterator<Item = T>,
+        blended: impl IntoIterator<Item = T>,
+        depth: impl Fn(&T) -> f32,
+    ) {
+        self.scratch.clear();
+        self.scratch.extend(opaque);
+        let opaque = self.scratch.len();
+        self.scratch.extend(blended);
+        sort_farthest_first(&mut self.scratch[opaque..], depth);
+        self.mesh
+            .write(device, queue, &[bytemuck::cast_slice(&self.scratch)]);
+        self.opaque_count = opaque as u32;
+        self.blended_count = (self.scratch.len() - opaque) as u32;
+    }
+
+    pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.mesh.draw(pass, &self.opaque, 0..self.opaque_count);
+    }
+
+    pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let start = self.opaque_count;
+        let blended = start..start + self.blended_count;
+        self.mesh.draw(pass, &self.blended, blended);
     }
 }

@@ -6,7 +6,7 @@ use std::f32::consts::TAU;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use super::buffers::InstancedMesh;
+use super::buffers::{InstancedMesh, OpaqueThenBlended};
 use super::frame::{AxesInstance, CylinderInstance, palette};
 use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
 
@@ -30,16 +30,8 @@ struct MeshVertex {
     normal: [f32; 3],
 }
 
-pub(super) struct CylinderRenderer {
-    opaque: wgpu::RenderPipeline,
-    transparent: wgpu::RenderPipeline,
-    mesh: InstancedMesh,
-    opaque_count: u32,
-    transparent_count: u32,
-    /// Opaque cylinders and axes rods followed by the sorted translucent cylinders, reused
-    /// between frames.
-    scratch: Vec<CylinderInstance>,
-}
+/// Opaque cylinders and axes rods, then the translucent cylinders.
+pub(super) struct CylinderRenderer(OpaqueThenBlended<CylinderInstance>);
 
 impl CylinderRenderer {
     pub(super) fn new(ctx: &PipelineContext) -> Self {
@@ -68,19 +60,16 @@ impl CylinderRenderer {
             }
             .build(ctx.device)
         };
-        Self {
-            opaque: pipeline("opaque cylinders", "fs_main", true, None),
-            transparent: pipeline(
+        Self(OpaqueThenBlended::new(
+            pipeline("opaque cylinders", "fs_main", true, None),
+            pipeline(
                 "transparent cylinders",
                 "fs_transparent",
                 false,
                 Some(wgpu::BlendState::ALPHA_BLENDING),
             ),
-            mesh: InstancedMesh::new(ctx.device, "cylinder", &verts, &idx),
-            opaque_count: 0,
-            transparent_count: 0,
-            scratch: Vec::new(),
-        }
+            InstancedMesh::new(ctx.device, "cylinder", &verts, &idx),
+        ))
     }
 
     pub(super) fn prepare(
@@ -91,36 +80,30 @@ impl CylinderRenderer {
         axes: &[AxesInstance],
         eye: Vec3,
     ) {
-        self.scratch.clear();
-        self.scratch
-            .extend(cylinders.iter().filter(|c| !c.is_transparent()));
-        self.scratch.extend(axes.iter().flat_map(axes_rods));
-        let opaque = self.scratch.len();
-        self.scratch
-            .extend(cylinders.iter().filter(|c| c.is_transparent()));
-        sort_back_to_front(&mut self.scratch[opaque..], eye);
-        self.mesh
-            .write(device, queue, &[bytemuck::cast_slice(&self.scratch)]);
-        self.opaque_count = opaque as u32;
-        self.transparent_count = (self.scratch.len() - opaque) as u32;
+        let opaque = cylinders
+            .iter()
+            .filter(|c| !c.is_transparent())
+            .copied()
+            .chain(axes.iter().flat_map(axes_rods));
+        let translucent = cylinders.iter().filter(|c| c.is_transparent()).copied();
+        self.0
+            .prepare(device, queue, opaque, translucent, depth_from(eye));
     }
 
     pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
-        self.mesh.draw(pass, &self.opaque, 0..self.opaque_count);
+        self.0.paint_opaque(pass);
     }
 
     pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
-        let start = self.opaque_count;
-        let transparent = start..start + self.transparent_count;
-        self.mesh.draw(pass, &self.transparent, transparent);
+        self.0.paint_transparent(pass);
     }
 }
 
-/// Farthest midpoint first: exact for cylinders apart from each other, and for the short links
-/// of an arm an overlap is drawn in a plausible order.
-fn sort_back_to_front(cylinders: &mut [CylinderInstance], eye: Vec3) {
-    let distance = |c: &CylinderInstance| ((c.p0 + c.p1) * 0.5).distance_squared(eye);
-    cylinders.sort_by(|a, b| distance(b).total_cmp(&distance(a)));
+/// Distance of a cylinder's midpoint from the eye (squared), for drawing farthest first: exact
+/// for cylinders apart from each other, and for the short links of an arm an overlap is drawn
+/// in a plausible order.
+fn depth_from(eye: Vec3) -> impl Fn(&CylinderInstance) -> f32 {
+    move |c| ((c.p0 + c.p1) * 0.5).distance_squared(eye)
 }
 
 /// The three coloured rods of a coordinate frame.
@@ -194,6 +177,7 @@ fn unit_cylinder() -> (Vec<MeshVertex>, Vec<u16>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::buffers::sort_farthest_first;
 
     #[test]
     fn unit_cylinder_faces_outwards() {
@@ -215,7 +199,7 @@ mod tests {
                 CylinderInstance::new(p - Vec3::Z, p + Vec3::Z, 0.1, [1.0, 1.0, 1.0, 0.5])
             })
             .to_vec();
-        sort_back_to_front(&mut rods, eye);
+        sort_farthest_first(&mut rods, depth_from(eye));
         let ys: Vec<f32> = rods.iter().map(|c| c.p0.y).collect();
         assert_eq!(ys, [3.0, 1.0, 0.0, -2.0]);
     }

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use glam::Vec3;
 
-use super::buffers::InstancedMesh;
+use super::buffers::{InstancedMesh, OpaqueThenBlended};
 use super::frame::SphereInstance;
 use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
 
@@ -18,15 +18,7 @@ const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 =
 const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![1 => Float32x3, 2 => Float32, 3 => Float32x4];
 
-pub(super) struct SphereRenderer {
-    opaque: wgpu::RenderPipeline,
-    transparent: wgpu::RenderPipeline,
-    mesh: InstancedMesh,
-    opaque_count: u32,
-    transparent_count: u32,
-    /// Opaque spheres followed by the sorted transparent ones, reused between frames.
-    scratch: Vec<SphereInstance>,
-}
+pub(super) struct SphereRenderer(OpaqueThenBlended<SphereInstance>);
 
 impl SphereRenderer {
     pub(super) fn new(ctx: &PipelineContext) -> Self {
@@ -51,19 +43,16 @@ impl SphereRenderer {
             }
             .build(ctx.device)
         };
-        Self {
-            opaque: pipeline("opaque spheres", "fs_opaque", true, None),
-            transparent: pipeline(
+        Self(OpaqueThenBlended::new(
+            pipeline("opaque spheres", "fs_opaque", true, None),
+            pipeline(
                 "transparent spheres",
                 "fs_transparent",
                 false,
                 Some(wgpu::BlendState::ALPHA_BLENDING),
             ),
-            mesh: InstancedMesh::new(ctx.device, "sphere", &verts, &idx),
-            opaque_count: 0,
-            transparent_count: 0,
-            scratch: Vec::new(),
-        }
+            InstancedMesh::new(ctx.device, "sphere", &verts, &idx),
+        ))
     }
 
     pub(super) fn prepare(
@@ -73,37 +62,25 @@ impl SphereRenderer {
         spheres: &[SphereInstance],
         eye: Vec3,
     ) {
-        self.scratch.clear();
-        self.scratch
-            .extend(spheres.iter().filter(|s| !s.is_transparent()));
-        let opaque = self.scratch.len();
-        self.scratch
-            .extend(spheres.iter().filter(|s| s.is_transparent()));
-        sort_back_to_front(&mut self.scratch[opaque..], eye);
-        self.mesh
-            .write(device, queue, &[bytemuck::cast_slice(&self.scratch)]);
-        self.opaque_count = opaque as u32;
-        self.transparent_count = (self.scratch.len() - opaque) as u32;
+        let opaque = spheres.iter().filter(|s| !s.is_transparent()).copied();
+        let transparent = spheres.iter().filter(|s| s.is_transparent()).copied();
+        self.0
+            .prepare(device, queue, opaque, transparent, depth_from(eye));
     }
 
     pub(super) fn paint_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
-        self.mesh.draw(pass, &self.opaque, 0..self.opaque_count);
+        self.0.paint_opaque(pass);
     }
 
     pub(super) fn paint_transparent(&self, pass: &mut wgpu::RenderPass<'_>) {
-        let start = self.opaque_count;
-        let transparent = start..start + self.transparent_count;
-        self.mesh.draw(pass, &self.transparent, transparent);
+        self.0.paint_transparent(pass);
     }
 }
 
-/// Farthest centre first, so each ball blends over everything behind it.
-fn sort_back_to_front(spheres: &mut [SphereInstance], eye: Vec3) {
-    spheres.sort_by(|a, b| {
-        let da = a.center.distance_squared(eye);
-        let db = b.center.distance_squared(eye);
-        db.total_cmp(&da)
-    });
+/// Distance of a ball's centre from the eye (squared): farthest first, each ball blends over
+/// everything behind it.
+fn depth_from(eye: Vec3) -> impl Fn(&SphereInstance) -> f32 {
+    move |s| s.center.distance_squared(eye)
 }
 
 /// Unit icosphere, counter-clockwise seen from outside.
@@ -174,6 +151,7 @@ fn icosphere(subdivisions: u32) -> (Vec<[f32; 3]>, Vec<u16>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::render::buffers::sort_farthest_first;
 
     #[test]
     fn icosphere_is_unit_and_faces_outwards() {
@@ -197,7 +175,7 @@ mod tests {
         let mut balls: Vec<SphereInstance> = [0.0, 3.0, -2.0, 1.0]
             .map(|y| SphereInstance::new(Vec3::new(0.0, y, 0.0), 0.2, [1.0, 1.0, 1.0, 0.5]))
             .to_vec();
-        sort_back_to_front(&mut balls, eye);
+        sort_farthest_first(&mut balls, depth_from(eye));
         let ys: Vec<f32> = balls.iter().map(|s| s.center.y).collect();
         assert_eq!(ys, [3.0, 1.0, 0.0, -2.0]);
     }
