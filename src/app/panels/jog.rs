@@ -1,5 +1,8 @@
 //! The teach pendant: joint sliders and steps, Cartesian steps through IK, the tool pose, and
-//! the live collision state of the pose.
+//! the live collision state of the pose. A step (joint − / +, Cartesian) that would take a
+//! collision-free pose into contact with a ball, the floor or the arm itself is refused, as a
+//! pendant stops at contact; the sliders and the C-space map place the arm anywhere, contacts
+//! shown in red, so collisions can still be looked at.
 
 use egui::{DragValue, Grid, RichText, Slider, Ui};
 
@@ -42,7 +45,7 @@ impl Pendant {
             ui.horizontal(|ui| {
                 let step = self.joint_step_deg.to_radians();
                 if named_button(ui, "−", &format!("q{} minus", j + 1)).clicked() {
-                    moved = Some((j, model.q[j] - step));
+                    moved = Some((j, model.q[j] - step, true));
                 }
                 let mut deg = model.q[j].to_degrees();
                 let slider = Slider::new(&mut deg, lo.to_degrees()..=hi.to_degrees())
@@ -52,19 +55,23 @@ impl Pendant {
                     // Clamping rounds to the shown decimals: only edits may move the arm.
                     .clamping(egui::SliderClamping::Edits);
                 if ui.add(slider).changed() {
-                    moved = Some((j, deg.to_radians()));
+                    moved = Some((j, deg.to_radians(), false));
                 }
                 if named_button(ui, "+", &format!("q{} plus", j + 1)).clicked() {
-                    moved = Some((j, model.q[j] + step));
+                    moved = Some((j, model.q[j] + step, true));
                 }
             });
         }
-        if let Some((j, v)) = moved {
+        if let Some((j, v, stepped)) = moved {
             let mut q = model.q.clone();
             q[j] = v;
-            model.set_q(q);
+            if stepped {
+                self.jog(model, &format!("q{} step", j + 1), q);
+            } else {
+                model.set_q(q);
+                self.note = None;
+            }
             replay.mode = Mode::Pose;
-            self.note = None;
         }
         ui.horizontal(|ui| {
             let label = ui.label("Joint step");
@@ -185,14 +192,30 @@ impl Pendant {
             self.frame,
         );
         match reach(robot, &model.q, &target) {
-            Ok(q) => {
-                model.q = q;
-                self.note = None;
-            }
+            Ok(q) => self.jog(model, &dir.label(), q),
             Err(why) => {
                 self.note = Some(Message::new(format!("{}: {why}", dir.label()), Tone::Bad));
             }
         }
+    }
+
+    /// Moves the pendant to `q` (clamped into the limits) unless that takes a collision-free
+    /// pose into collision; then it stays and the note says what `what` would have touched.
+    fn jog(&mut self, model: &mut Model, what: &str, q: Vec<f64>) {
+        let before = model.q.clone();
+        let was_free = !model.check().collides();
+        model.set_q(q);
+        let report = model.check();
+        if was_free && report.collides() {
+            let touched = contacts(&report, &model.scene.robot);
+            model.q = before;
+            self.note = Some(Message::new(
+                format!("{what} refused: it would collide ({touched})"),
+                Tone::Bad,
+            ));
+            return;
+        }
+        self.note = None;
     }
 }
 

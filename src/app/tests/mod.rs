@@ -16,6 +16,7 @@ mod cspace;
 mod film;
 mod ghosts;
 mod honesty;
+mod pendant;
 mod random_edits;
 #[path = "../../../tests/common/scratch.rs"]
 mod scratch;
