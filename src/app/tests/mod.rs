@@ -270,14 +270,15 @@ fn window_snapshot() {
     }
     h.remove_cursor();
     h.run();
-    // Timings differ run to run.
+    // Timings differ run to run, and so does the width of their text: the masks reach past it.
     for text in ["path found in", "took "] {
         let rect = h.get_by_label_contains(text).rect();
-        h.mask(rect);
+        h.mask(rect.with_max_x(rect.max.x + 80.0));
     }
-    // Vulkan (lavapipe) and GL (llvmpipe) rasterise a couple of hundred edge pixels
-    // differently; any change to the layout or the scene differs in far more.
-    let options = SnapshotOptions::new().max_failed_pixels(500);
+    // The snapshot is taken on Vulkan (lavapipe, what CI installs); GL (llvmpipe) rasterises
+    // ~700 edge pixels of the arm and its translucent ghosts differently. A moved ball or a
+    // missing link differs in thousands, a changed layout in far more.
+    let options = SnapshotOptions::new().max_failed_pixels(1000);
     h.snapshot_options("app_window", &options);
 }
 
