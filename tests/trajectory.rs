@@ -159,6 +159,19 @@ fn traj_command(request: &str) -> (Option<i32>, String, String) {
     (out.code, out.stdout, out.stderr)
 }
 
+/// Each bad request exits 2 with one line containing its needle.
+fn assert_refused_in_one_line(cases: &[(&str, &str)]) {
+    for (request, needle) in cases {
+        let (code, _, err) = traj_command(request);
+        assert_eq!(code, Some(2), "{request}: {err}");
+        assert!(
+            err.contains(needle),
+            "{request}: expected `{needle}` in {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1);
+    }
+}
+
 #[test]
 fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
     let (code, out, err) = traj_command(
@@ -170,7 +183,7 @@ fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
     assert_eq!(samples.len(), 26, "0 to 2.5 s every 0.1 s, end included");
     assert_eq!(samples[25]["t"].as_f64(), Some(2.5));
     assert_eq!(samples[25]["q"][0].as_f64(), Some(2.0));
-    for (request, needle) in [
+    assert_refused_in_one_line(&[
         (
             r#"{"waypoints": [[0],[1]], "durations": [0], "dt": 0.1}"#,
             "durations[0] = 0 must be > 0",
@@ -195,15 +208,7 @@ fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
             r#"{"waypoints": [[0],[1]], "durations": [1], "dt": 0.1, "method": "spline"}"#,
             "unknown method `spline`",
         ),
-    ] {
-        let (code, _, err) = traj_command(request);
-        assert_eq!(code, Some(2), "{request}: {err}");
-        assert!(
-            err.contains(needle),
-            "{request}: expected `{needle}` in {err}"
-        );
-        assert_eq!(err.trim().lines().count(), 1);
-    }
+    ]);
     let (code, _, err) = traj_command(
         r#"{"waypoints": [[0],[3]], "durations": [1], "method": "min-snap", "v_max": 0.5, "dt": 0.1}"#,
     );
@@ -261,7 +266,7 @@ fn time_optimal_requests_take_the_trapezoid_time_and_refuse_what_they_cannot_do(
     assert!(jerk <= 10.0 && jerk > 5.0, "{jerk}");
     let total = v["durations"][0].as_f64().unwrap();
     assert!(total > 1.5 * 1.005, "{total}");
-    for (request, needle) in [
+    assert_refused_in_one_line(&[
         (
             r#"{"waypoints": [[0],[1]], "method": "time-optimal", "dt": 0.1}"#,
             "time-optimal needs `v_max` and `a_max`",
@@ -282,13 +287,5 @@ fn time_optimal_requests_take_the_trapezoid_time_and_refuse_what_they_cannot_do(
             r#"{"waypoints": [[0],[1]], "method": "time-optimal", "v_max": 1, "a_max": 1, "end_acceleration": [1], "dt": 0.1}"#,
             "time-optimal cannot prescribe end accelerations",
         ),
-    ] {
-        let (code, _, err) = traj_command(request);
-        assert_eq!(code, Some(2), "{request}: {err}");
-        assert!(
-            err.contains(needle),
-            "{request}: expected `{needle}` in {err}"
-        );
-        assert_eq!(err.trim().lines().count(), 1);
-    }
+    ]);
 }

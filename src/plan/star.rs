@@ -209,6 +209,8 @@ impl StarTree {
 /// where a path through the sample could be shorter than the best, the prolate hyperspheroid
 /// |x − start| + |x − goal| ≤ c_best.
 struct Informed {
+    start: Vec<f64>,
+    goal: Vec<f64>,
     centre: Vec<f64>,
     /// Householder vector mapping the first axis onto the start–goal direction.
     axis: Vec<f64>,
@@ -231,6 +233,8 @@ impl Informed {
             .collect();
         axis[0] += 1.0;
         Self {
+            start: start.to_vec(),
+            goal: goal.to_vec(),
             centre: start.iter().zip(goal).map(|(s, g)| 0.5 * (s + g)).collect(),
             axis,
             c_min,
@@ -239,14 +243,7 @@ impl Informed {
         }
     }
 
-    fn sample(
-        &self,
-        sampler: &mut Sampler,
-        start: &[f64],
-        goal: &[f64],
-        c_best: f64,
-        out: &mut Vec<f64>,
-    ) {
+    fn sample(&self, sampler: &mut Sampler, c_best: f64, out: &mut Vec<f64>) {
         let d = self.centre.len();
         let c_best = c_best.max(self.c_min);
         let r1 = 0.5 * c_best;
@@ -258,7 +255,7 @@ impl Informed {
             if volume >= self.box_volume {
                 // The spheroid is larger than the box: reject uniform samples outside it.
                 sampler.uniform(out);
-                if distance(out, start) + distance(out, goal) <= c_best {
+                if distance(out, &self.start) + distance(out, &self.goal) <= c_best {
                     return;
                 }
                 continue;
@@ -331,7 +328,7 @@ pub fn rrt_star(
             break;
         }
         let best = tree.cost[goal_node as usize];
-        informed.sample(&mut run.sampler, start, goal, best, &mut sample);
+        informed.sample(&mut run.sampler, best, &mut sample);
         let (near, _) = tree.index.nearest(&sample).expect("the tree has its root");
         let q_near = run.log.node(near as usize).to_vec();
         let (q_new, _) = steer(&q_near, &sample, config.range);

@@ -8,7 +8,7 @@ use glam::Vec3;
 
 use super::buffers::{InstancedMesh, OpaqueThenBlended};
 use super::frame::{AxesInstance, CylinderInstance, palette};
-use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
+use super::pipeline::{PipelineContext, buffer_layout};
 
 /// Facets around the circumference: enough for smooth silhouettes at typical link sizes.
 const SEGMENTS: u32 = 32;
@@ -44,30 +44,15 @@ impl CylinderRenderer {
             buffer_layout::<MeshVertex>(wgpu::VertexStepMode::Vertex, &MESH_ATTRIBUTES),
             buffer_layout::<CylinderInstance>(wgpu::VertexStepMode::Instance, &INSTANCE_ATTRIBUTES),
         ];
-        // Translucent cylinders test depth but do not write it, so those behind still blend
-        // in; back faces stay culled so a cylinder blends over the scene once, not twice.
-        let pipeline = |label: &str, fragment_entry: &str, write: bool, blend| {
-            PipelineSpec {
-                buffers: &buffers,
-                fragment_entry,
-                cull_mode: Some(wgpu::Face::Back),
-                depth: Some(Depth {
-                    write,
-                    compare: wgpu::CompareFunction::Less,
-                }),
-                blend,
-                ..ctx.spec(label, &shader)
-            }
-            .build(ctx.device)
-        };
+        let [opaque, blended] = ctx.opaque_and_blended(
+            "cylinders",
+            &shader,
+            &buffers,
+            ["fs_main", "fs_transparent"],
+        );
         Self(OpaqueThenBlended::new(
-            pipeline("opaque cylinders", "fs_main", true, None),
-            pipeline(
-                "transparent cylinders",
-                "fs_transparent",
-                false,
-                Some(wgpu::BlendState::ALPHA_BLENDING),
-            ),
+            opaque,
+            blended,
             InstancedMesh::new(ctx.device, "cylinder", &verts, &idx),
         ))
     }

@@ -162,4 +162,40 @@ impl PipelineContext<'_> {
             sample_count: self.sample_count,
         }
     }
+
+    /// The opaque and the blended pipeline of a lit instanced mesh (fragment entries
+    /// `entries`), both culling back faces and testing depth. The blended one does not write
+    /// depth, so translucent instances behind one another still blend in, and with back faces
+    /// culled each blends over the scene once, not twice.
+    pub(super) fn opaque_and_blended(
+        &self,
+        what: &str,
+        shader: &Shader,
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+        entries: [&str; 2],
+    ) -> [wgpu::RenderPipeline; 2] {
+        let build = |label: String, fragment_entry: &str, write: bool, blend| {
+            PipelineSpec {
+                buffers,
+                fragment_entry,
+                cull_mode: Some(wgpu::Face::Back),
+                depth: Some(Depth {
+                    write,
+                    compare: wgpu::CompareFunction::Less,
+                }),
+                blend,
+                ..self.spec(&label, shader)
+            }
+            .build(self.device)
+        };
+        [
+            build(format!("opaque {what}"), entries[0], true, None),
+            build(
+                format!("transparent {what}"),
+                entries[1],
+                false,
+                Some(wgpu::BlendState::ALPHA_BLENDING),
+            ),
+        ]
+    }
 }

@@ -7,7 +7,7 @@ use glam::Vec3;
 
 use super::buffers::{InstancedMesh, OpaqueThenBlended};
 use super::frame::SphereInstance;
-use super::pipeline::{Depth, PipelineContext, PipelineSpec, buffer_layout};
+use super::pipeline::{PipelineContext, buffer_layout};
 
 /// Icosahedron subdivisions: 3 gives 1280 triangles, smooth at full-screen size.
 const SUBDIVISIONS: u32 = 3;
@@ -28,29 +28,15 @@ impl SphereRenderer {
             buffer_layout::<[f32; 3]>(wgpu::VertexStepMode::Vertex, &MESH_ATTRIBUTES),
             buffer_layout::<SphereInstance>(wgpu::VertexStepMode::Instance, &INSTANCE_ATTRIBUTES),
         ];
-        // Transparent balls test depth but do not write it, so those behind still blend in.
-        let pipeline = |label: &str, fragment_entry: &str, write: bool, blend| {
-            PipelineSpec {
-                buffers: &buffers,
-                fragment_entry,
-                cull_mode: Some(wgpu::Face::Back),
-                depth: Some(Depth {
-                    write,
-                    compare: wgpu::CompareFunction::Less,
-                }),
-                blend,
-                ..ctx.spec(label, &shader)
-            }
-            .build(ctx.device)
-        };
+        let [opaque, blended] = ctx.opaque_and_blended(
+            "spheres",
+            &shader,
+            &buffers,
+            ["fs_opaque", "fs_transparent"],
+        );
         Self(OpaqueThenBlended::new(
-            pipeline("opaque spheres", "fs_opaque", true, None),
-            pipeline(
-                "transparent spheres",
-                "fs_transparent",
-                false,
-                Some(wgpu::BlendState::ALPHA_BLENDING),
-            ),
+            opaque,
+            blended,
             InstancedMesh::new(ctx.device, "sphere", &verts, &idx),
         ))
     }

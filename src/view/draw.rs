@@ -6,10 +6,10 @@ use glam::{Mat4, Vec3};
 
 use super::tool_point;
 use super::tree::{Extension, Marks, TreeDisplay, TreeStep};
-use crate::collision::{CheckReport, CollisionWorld, Contact, Scratch};
+use crate::collision::{CheckReport, CollisionWorld, Contact, PosedCylinder, Scratch};
 use crate::plan::NO_NODE;
 use crate::render::{
-    AxesInstance, CylinderInstance, Frame, LineSegment, Marker, OrbitCamera, SphereInstance,
+    AxesInstance, CylinderInstance, Frame, LineSegment, Marker, OrbitCamera, Rgba, SphereInstance,
     palette,
 };
 use crate::robot::{Pose, Robot};
@@ -74,6 +74,12 @@ pub fn build_frame(view: &SceneView) -> Frame {
 
 pub(super) fn vec3(p: &nalgebra::Point3<f64>) -> Vec3 {
     Vec3::new(p.x as f32, p.y as f32, p.z as f32)
+}
+
+/// A posed link cylinder as the renderer draws it.
+pub(super) fn cylinder_instance(c: &PosedCylinder, color: Rgba) -> CylinderInstance {
+    let p1 = c.base + c.axis * c.length;
+    CylinderInstance::new(vec3(&c.base), vec3(&p1), c.radius as f32, color)
 }
 
 fn mat4(pose: &Pose) -> Mat4 {
@@ -150,13 +156,7 @@ fn draw_arm(
         } else {
             palette::LINK
         };
-        let p1 = c.base + c.axis * c.length;
-        frame.cylinders.push(CylinderInstance::new(
-            vec3(&c.base),
-            vec3(&p1),
-            c.radius as f32,
-            color,
-        ));
+        frame.cylinders.push(cylinder_instance(c, color));
     }
     if let Some((a, b)) = report.closest_points {
         frame

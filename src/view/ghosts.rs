@@ -8,7 +8,7 @@ use crate::robot::ik::{Branch, puma_branch};
 use crate::robot::solve_ik;
 use crate::scene::Scene;
 
-use super::draw::vec3;
+use super::draw::cylinder_instance;
 
 /// Opacity of a ghost; a highlighted one (the row under the pointer) is more solid.
 const GHOST_ALPHA: f32 = 0.28;
@@ -45,13 +45,7 @@ pub fn ghost_cylinders(world: &CollisionWorld, ghosts: &[(&[f64], Rgba)]) -> Vec
             if slot.frame == 0 {
                 continue;
             }
-            let p1 = c.base + c.axis * c.length;
-            out.push(CylinderInstance::new(
-                vec3(&c.base),
-                vec3(&p1),
-                c.radius as f32,
-                *color,
-            ));
+            out.push(cylinder_instance(c, *color));
         }
     }
     out
