@@ -8,10 +8,35 @@
 
 use nalgebra::DMatrix;
 
+/// Degrees below this take their binomial coefficients from [`PASCAL`].
+const PASCAL_ROWS: usize = 34;
+
+/// Pascal's triangle: every entry an integer below 2^53, so exact, and equal to what the
+/// product formula gives (each of its steps is an exact integer too). Bounds and conversions
+/// of every retimed interval look coefficients up instead of recomputing them (a static: a
+/// const table is copied onto the stack at each lookup).
+static PASCAL: [[f64; PASCAL_ROWS]; PASCAL_ROWS] = {
+    let mut table = [[0.0; PASCAL_ROWS]; PASCAL_ROWS];
+    let mut n = 0;
+    while n < PASCAL_ROWS {
+        table[n][0] = 1.0;
+        let mut k = 1;
+        while k <= n {
+            table[n][k] = table[n - 1][k - 1] + table[n - 1][k];
+            k += 1;
+        }
+        n += 1;
+    }
+    table
+};
+
 /// Binomial coefficient C(n, k) as f64 (n is a polynomial degree, so at most a few dozen).
 pub(super) fn binomial(n: usize, k: usize) -> f64 {
     if k > n {
         return 0.0;
+    }
+    if n < PASCAL_ROWS {
+        return PASCAL[n][k];
     }
     let k = k.min(n - k);
     (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
@@ -103,6 +128,21 @@ mod tests {
 
     fn horner(c: &[f64], s: f64) -> f64 {
         c.iter().rev().fold(0.0, |acc, &ck| acc * s + ck)
+    }
+
+    #[test]
+    fn pascal_table_is_the_product_formula() {
+        for n in 0..PASCAL_ROWS + 3 {
+            for k in 0..=n + 1 {
+                let product = if k > n {
+                    0.0
+                } else {
+                    (0..k.min(n - k)).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+                };
+                assert_eq!(binomial(n, k), product, "C({n}, {k})");
+            }
+        }
+        assert_eq!(binomial(33, 16), 1_166_803_110.0);
     }
 
     #[test]

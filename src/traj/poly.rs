@@ -1,5 +1,6 @@
 //! The piecewise polynomial trajectory type shared by every method, and its sampling.
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::{TrajError, bernstein};
@@ -12,6 +13,9 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 /// of 6 joints. Requests are not bounded in joints, so without it a 4 KB request of 1000
 /// joints could ask for 32 GB of samples.
 pub const MAX_SAMPLE_VALUES: usize = 6 * MAX_SAMPLES;
+
+/// Samples evaluated by one task of [`PiecewisePoly::sample`].
+const SAMPLE_CHUNK: usize = 512;
 
 /// Sub-intervals per piece used by [`PiecewisePoly::derivative_bound`].
 const BOUND_PIECES: usize = 16;
@@ -132,8 +136,12 @@ impl PiecewisePoly {
         let pieces = self.durations.len();
         let t = t.clamp(0.0, self.duration());
         let piece = self.breaks[1..pieces].partition_point(|&b| b <= t);
-        let s = ((t - self.breaks[piece]) / self.durations[piece]).clamp(0.0, 1.0);
-        (piece, s)
+        (piece, self.normalised_time(piece, t))
+    }
+
+    /// Where t (within [0, T]) lies in `piece`, in [0, 1].
+    fn normalised_time(&self, piece: usize, t: f64) -> f64 {
+        ((t - self.breaks[piece]) / self.durations[piece]).clamp(0.0, 1.0)
     }
 
     /// d^order q / dt^order of one piece at normalised time s.
@@ -149,6 +157,27 @@ impl PiecewisePoly {
             acc = acc * s + c[k] * falling;
         }
         acc / self.durations[piece].powi(order as i32)
+    }
+
+    /// Value and first three time derivatives of one piece and joint at normalised time s,
+    /// in one pass (Horner's rule carried to the derivatives): sampling evaluates all four
+    /// at every output instant, and four separate passes cost four times as much.
+    fn piece_state(&self, piece: usize, joint: usize, s: f64, inv_h: f64) -> [f64; 4] {
+        let c = self.piece_coeffs(piece, joint);
+        // d[m] accumulates p^(m)(s) / m!.
+        let mut d = [0.0; 4];
+        for &ck in c.iter().rev() {
+            d[3] = d[3] * s + d[2];
+            d[2] = d[2] * s + d[1];
+            d[1] = d[1] * s + d[0];
+            d[0] = d[0] * s + ck;
+        }
+        [
+            d[0],
+            d[1] * inv_h,
+            2.0 * d[2] * inv_h * inv_h,
+            6.0 * d[3] * inv_h * inv_h * inv_h,
+        ]
     }
 
     /// The `order`-th time derivative of every joint at t (clamped to [0, T]); at a break the
@@ -172,18 +201,27 @@ impl PiecewisePoly {
     /// Position, velocity, acceleration and jerk at t (clamped to [0, T]).
     pub fn eval(&self, t: f64) -> Sample {
         let (piece, s) = self.locate(t);
-        let d = |order| -> Vec<f64> {
-            (0..self.dof)
-                .map(|j| self.piece_value(piece, j, s, order))
-                .collect()
+        self.piece_sample(piece, s, t.clamp(0.0, self.duration()))
+    }
+
+    /// The [`Sample`] at normalised time `s` of `piece`, stamped `t`.
+    fn piece_sample(&self, piece: usize, s: f64, t: f64) -> Sample {
+        let inv_h = 1.0 / self.durations[piece];
+        let mut sample = Sample {
+            t,
+            q: Vec::with_capacity(self.dof),
+            qd: Vec::with_capacity(self.dof),
+            qdd: Vec::with_capacity(self.dof),
+            jerk: Vec::with_capacity(self.dof),
         };
-        Sample {
-            t: t.clamp(0.0, self.duration()),
-            q: d(0),
-            qd: d(1),
-            qdd: d(2),
-            jerk: d(3),
+        for joint in 0..self.dof {
+            let [q, qd, qdd, jerk] = self.piece_state(piece, joint, s, inv_h);
+            sample.q.push(q);
+            sample.qd.push(qd);
+            sample.qdd.push(qdd);
+            sample.jerk.push(jerk);
         }
+        sample
     }
 
     /// [`sample`](Self::sample), with the first and last positions set to the exact end
@@ -221,7 +259,21 @@ impl PiecewisePoly {
                 max,
             });
         }
-        Ok(times.into_iter().map(|t| self.eval(t)).collect())
+        // Chunks in parallel; within one the times increase, so the piece is found by walking
+        // on from the chunk's first, not by a search each time.
+        let last = self.durations.len() - 1;
+        Ok(times
+            .par_chunks(SAMPLE_CHUNK)
+            .flat_map_iter(|chunk| {
+                let mut piece = self.locate(chunk[0]).0;
+                chunk.iter().map(move |&t| {
+                    while piece < last && self.breaks[piece + 1] <= t {
+                        piece += 1;
+                    }
+                    self.piece_sample(piece, self.normalised_time(piece, t), t)
+                })
+            })
+            .collect())
     }
 
     /// A guaranteed upper bound, per joint, of `max |d^order q / dt^order|` over [0, T].
@@ -345,6 +397,30 @@ mod tests {
         assert_eq!(p.derivative(0.3, 2)[0], 0.0);
         let vb = p.derivative_bound(1);
         assert!(vb[0] >= 0.6 && vb[0] < 0.6 + 1e-12 && vb[1] >= 0.6);
+    }
+
+    #[test]
+    fn one_pass_evaluation_matches_each_derivative_alone() {
+        // Degree 10, two joints, uneven pieces: the shape of a retimed trajectory.
+        let coeffs: Vec<f64> = (0..2 * 2 * 11)
+            .map(|i| ((i * 37 % 23) as f64 - 11.0) / 7.0)
+            .collect();
+        let p =
+            PiecewisePoly::from_normalised(vec![0.3, 1.7], 2, 10, coeffs, "test").expect("finite");
+        for i in 0..=40 {
+            let t = 2.0 * i as f64 / 40.0;
+            let sample = p.eval(t);
+            let rows = [&sample.q, &sample.qd, &sample.qdd, &sample.jerk];
+            for (order, row) in rows.into_iter().enumerate() {
+                for (joint, &one_pass) in row.iter().enumerate() {
+                    let alone = p.derivative(t, order)[joint];
+                    assert!(
+                        (one_pass - alone).abs() <= 1e-12 * alone.abs().max(1.0),
+                        "t {t} order {order} joint {joint}: {one_pass} vs {alone}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -1,23 +1,39 @@
 //! Polynomial composition: how a retimed piece gets its exact coefficients.
 
 /// Monomial coefficients of `outer(inner(σ))`, `(deg outer)(deg inner) + 1` of them, left in
-/// `acc`; `next` is scratch. Horner's rule on polynomials: no cancellation beyond that of
-/// evaluating `outer` itself.
-pub(super) fn compose_into(outer: &[f64], inner: &[f64], acc: &mut Vec<f64>, next: &mut Vec<f64>) {
+/// `acc`. Horner's rule on polynomials: no cancellation beyond that of evaluating `outer`
+/// itself. Retiming composes every interval of every joint with a linear or a quadratic
+/// `inner`; those get loops of a fixed length.
+pub(super) fn compose_into(outer: &[f64], inner: &[f64], acc: &mut Vec<f64>) {
+    match *inner {
+        [a, b] => compose_with(outer, &[a, b], acc),
+        [a, b, c] => compose_with(outer, &[a, b, c], acc),
+        _ => compose_with(outer, inner, acc),
+    }
+}
+
+/// Each Horner step multiplies in place, highest coefficient first, so that the lower ones it
+/// reads are still the previous step's. `acc` holds the coefficients behind `inner_degree`
+/// zeros, so every product reads a full window and needs no bounds of its own.
+#[inline(always)]
+fn compose_with(outer: &[f64], inner: &[f64], acc: &mut Vec<f64>) {
     let inner_degree = inner.len() - 1;
     acc.clear();
-    acc.push(outer[outer.len() - 1]);
+    acc.resize((outer.len() - 1) * inner_degree + 1 + inner_degree, 0.0);
+    acc[inner_degree] = outer[outer.len() - 1];
+    // Entries past the current length are still zero, so a window may reach them.
+    let mut len = 1;
     for &c in outer.iter().rev().skip(1) {
-        next.clear();
-        next.resize(acc.len() + inner_degree, 0.0);
-        for (i, a) in acc.iter().enumerate() {
-            for (k, r) in inner.iter().enumerate() {
-                next[i + k] += a * r;
-            }
+        len += inner_degree;
+        for i in (0..len).rev() {
+            acc[i + inner_degree] = acc[i..=i + inner_degree]
+                .iter()
+                .zip(inner.iter().rev())
+                .fold(0.0, |sum, (a, r)| sum + a * r);
         }
-        next[0] += c;
-        std::mem::swap(acc, next);
+        acc[inner_degree] += c;
     }
+    acc.drain(..inner_degree);
 }
 
 #[cfg(test)]
@@ -26,8 +42,8 @@ mod tests {
 
     /// [`compose_into`] returning a new vector.
     fn compose(outer: &[f64], inner: &[f64]) -> Vec<f64> {
-        let (mut acc, mut next) = (Vec::new(), Vec::new());
-        compose_into(outer, inner, &mut acc, &mut next);
+        let mut acc = Vec::new();
+        compose_into(outer, inner, &mut acc);
         acc
     }
 

@@ -4,6 +4,8 @@
 //! convex-hull property).
 
 use super::super::{PiecewisePoly, Trapezoid, bernstein};
+use rayon::prelude::*;
+
 use super::compose::compose_into;
 
 /// Grid intervals per curve piece at least: two let the path speed rise and fall inside a
@@ -68,6 +70,8 @@ impl Grid {
             forced_rest: vec![false],
             c2: true,
         };
+        // Where the intervals lie first; their bounds, the bulk of the work, in parallel.
+        let mut places = Vec::new();
         for (piece, (&h, &start)) in curve.durations().iter().zip(curve.breaks()).enumerate() {
             let share = if total > 0.0 {
                 weights[piece] / total
@@ -77,7 +81,7 @@ impl Grid {
             let n = ((intervals as f64 * share).ceil() as usize).max(MIN_INTERVALS_PER_PIECE);
             let s = piece_grid(curve, piece, n);
             for pair in s.windows(2) {
-                grid.push_interval(curve, piece, pair[0], pair[1]);
+                places.push((piece, pair[0], pair[1]));
                 grid.u.push(if pair[1] == 1.0 {
                     curve.breaks()[piece + 1]
                 } else {
@@ -87,49 +91,17 @@ impl Grid {
             }
             grid.break_points.push(grid.u.len() - 1);
         }
+        let measured: Vec<(Interval, Vec<JointSpan>)> = places
+            .into_par_iter()
+            .map(|(piece, s0, s1)| measure_interval(curve, piece, s0, s1))
+            .collect();
+        grid.spans.reserve(measured.len() * dof);
+        for (interval, spans) in measured {
+            grid.intervals.push(interval);
+            grid.spans.extend(spans);
+        }
         grid.mark_breaks(curve);
         grid
-    }
-
-    fn push_interval(&mut self, curve: &PiecewisePoly, piece: usize, s0: f64, s1: f64) {
-        let len = curve.durations()[piece] * (s1 - s0);
-        let mut moving = false;
-        let (mut local, mut scratch) = (Vec::new(), Vec::new());
-        for joint in 0..self.dof {
-            compose_into(
-                curve.piece_coeffs(piece, joint),
-                &[s0, s1 - s0],
-                &mut local,
-                &mut scratch,
-            );
-            // The first derivative in monomial form, then control points: the position's
-            // magnitude never enters the rounding of a derivative.
-            let velocity = bernstein::derivative(&local, 1);
-            let mut control = bernstein::monomial_to_bernstein(&velocity);
-            let mut span = JointSpan::default();
-            for order in 1..=ORDERS {
-                let scale = len.powi(order as i32);
-                span.bound[order - 1] =
-                    control.iter().fold(0.0, |m: f64, c| m.max(c.abs())) / scale;
-                // A Bernstein polynomial takes its end control points at its ends.
-                let ends = [control[0] / scale, control[control.len() - 1] / scale];
-                match order {
-                    1 => span.d1 = ends,
-                    2 => span.d2 = ends,
-                    _ => {}
-                }
-                differentiate_bernstein(&mut control);
-            }
-            moving |= span.bound[0] > 0.0;
-            self.spans.push(span);
-        }
-        self.intervals.push(Interval {
-            piece,
-            s0,
-            s1,
-            len,
-            stationary: !moving,
-        });
     }
 
     /// Marks interior breaks where q' jumps (forced rest) and records whether q'' is continuous.
@@ -168,6 +140,51 @@ impl Grid {
     pub fn span(&self, interval: usize, joint: usize) -> &JointSpan {
         &self.spans[interval * self.dof + joint]
     }
+}
+
+/// Interval `[s0, s1]` of curve piece `piece` and its spans, one per joint.
+fn measure_interval(
+    curve: &PiecewisePoly,
+    piece: usize,
+    s0: f64,
+    s1: f64,
+) -> (Interval, Vec<JointSpan>) {
+    let len = curve.durations()[piece] * (s1 - s0);
+    let mut moving = false;
+    let mut local = Vec::new();
+    let spans = (0..curve.dof())
+        .map(|joint| {
+            compose_into(curve.piece_coeffs(piece, joint), &[s0, s1 - s0], &mut local);
+            // The first derivative in monomial form, then control points: the position's
+            // magnitude never enters the rounding of a derivative.
+            let velocity = bernstein::derivative(&local, 1);
+            let mut control = bernstein::monomial_to_bernstein(&velocity);
+            let mut span = JointSpan::default();
+            for order in 1..=ORDERS {
+                let scale = len.powi(order as i32);
+                span.bound[order - 1] =
+                    control.iter().fold(0.0, |m: f64, c| m.max(c.abs())) / scale;
+                // A Bernstein polynomial takes its end control points at its ends.
+                let ends = [control[0] / scale, control[control.len() - 1] / scale];
+                match order {
+                    1 => span.d1 = ends,
+                    2 => span.d2 = ends,
+                    _ => {}
+                }
+                differentiate_bernstein(&mut control);
+            }
+            moving |= span.bound[0] > 0.0;
+            span
+        })
+        .collect();
+    let interval = Interval {
+        piece,
+        s0,
+        s1,
+        len,
+        stationary: !moving,
+    };
+    (interval, spans)
 }
 
 /// Control points of the derivative, in place: n (b_{k+1} - b_k) for degree n.

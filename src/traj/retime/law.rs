@@ -1,6 +1,7 @@
 //! Time laws u(t) and the exact retimed trajectory q(u(t)) they give.
 
 use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
 
 use super::super::{PiecewisePoly, TrajError};
 use super::compose::compose_into;
@@ -63,24 +64,24 @@ pub(super) fn assemble(
     let dof = curve.dof();
     let law_degree = pieces[0].s.len() - 1;
     let degree = curve.degree() * law_degree;
-    let mut coeffs = Vec::with_capacity(pieces.len() * dof * (degree + 1));
-    let mut law = Vec::with_capacity(pieces.len() * (law_degree + 1));
-    let (mut acc, mut next) = (Vec::new(), Vec::new());
-    for (k, p) in pieces.iter().enumerate() {
-        for joint in 0..dof {
-            compose_into(
-                curve.piece_coeffs(p.piece, joint),
-                &p.s,
-                &mut acc,
-                &mut next,
-            );
-            if ends_at_rest && k + 1 == pieces.len() {
-                pin_rest(&mut acc);
+    // Pieces are independent: composed in parallel, each into its own place.
+    let width = degree + 1;
+    let mut coeffs = vec![0.0; pieces.len() * dof * width];
+    let last = pieces.len() - 1;
+    coeffs
+        .par_chunks_mut(dof * width)
+        .zip(pieces)
+        .enumerate()
+        .for_each_init(Vec::new, |acc, (k, (piece_coeffs, p))| {
+            for (joint, joint_coeffs) in piece_coeffs.chunks_exact_mut(width).enumerate() {
+                compose_into(curve.piece_coeffs(p.piece, joint), &p.s, acc);
+                if ends_at_rest && k == last {
+                    pin_rest(acc);
+                }
+                joint_coeffs.copy_from_slice(acc);
             }
-            coeffs.extend_from_slice(&acc);
-        }
-        law.extend_from_slice(&p.u);
-    }
+        });
+    let law: Vec<f64> = pieces.iter().flat_map(|p| p.u.iter().copied()).collect();
     let durations: Vec<f64> = pieces.iter().map(|p| p.duration).collect();
     let trajectory =
         PiecewisePoly::from_normalised(durations.clone(), dof, degree, coeffs, "retiming")?;
