@@ -191,3 +191,71 @@ fn films_decode_with_the_asked_frames_and_size_and_move() {
     let bad = binary::armviz(&["film", "seed", "--out", "x.gif", "--fps", "0"], "");
     assert_one_line_exit_2(&bad, "--fps 0");
 }
+
+/// Rows of `image` between columns `from..to` holding the exact colour `rgb`.
+fn rows_with(image: &image::RgbImage, from: u32, to: u32, rgb: [u8; 3]) -> Vec<u32> {
+    (0..image.height())
+        .filter(|&y| (from..to).any(|x| image.get_pixel(x, y).0 == rgb))
+        .collect()
+}
+
+#[test]
+fn bench_plot_draws_a_box_per_planner_placed_by_its_values() {
+    let dir = common::scratch::scratch("bench-plot");
+    let out = dir.join("bench.png");
+    let args = [
+        "bench",
+        "seed",
+        "narrow",
+        "--planners",
+        "rrt,rrt-connect",
+        "--queries",
+        "4",
+        "--json",
+        "--plot",
+        out.to_str().expect("utf-8 path"),
+    ];
+    let run = binary::armviz(&args, "");
+    assert!(run.success(), "{}", run.stderr);
+    let rows: Vec<serde_json::Value> = run
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect();
+    let picture = image::open(&out).expect("a PNG").to_rgb8();
+    // One row of two charts per scene.
+    assert_eq!(picture.dimensions(), (1000, 600));
+    let [rrt, connect, star] = ["rrt", "rrt-connect", "rrt-star"]
+        .map(|p| armviz::view::planner_colour(p.parse().expect("a planner")));
+    for (scene, band) in [("seed", 0..300), ("narrow", 300..600)] {
+        let median = |planner: &str| {
+            let row = rows
+                .iter()
+                .find(|r| r["scene"] == scene && r["planner"] == planner)
+                .expect("a row");
+            row["median_path_length"].as_f64().expect("solved")
+        };
+        // The path-length chart (right half): each planner's box outline is there, in this
+        // scene's band, and the longer median sits higher (smaller y).
+        let middle = |rgb| {
+            let ys: Vec<u32> = rows_with(&picture, 500, 1000, rgb)
+                .into_iter()
+                .filter(|y| band.contains(y))
+                .collect();
+            assert!(!ys.is_empty(), "{scene}: a box of {rgb:?}");
+            (ys[0] + ys[ys.len() - 1]) as f64 / 2.0
+        };
+        let (rrt_y, connect_y) = (middle(rrt), middle(connect));
+        assert_eq!(
+            median("rrt") > median("rrt-connect"),
+            rrt_y < connect_y,
+            "{scene}: medians {} and {}, boxes at y {rrt_y} and {connect_y}",
+            median("rrt"),
+            median("rrt-connect")
+        );
+        assert!(
+            rows_with(&picture, 0, 1000, star).is_empty(),
+            "rrt-star was not asked for"
+        );
+    }
+}

@@ -26,8 +26,8 @@ use egui::{
 
 use panels::planner::{self, Live};
 use panels::{
-    cspace::CSpacePanel, film::FilmExport, ik::IkPanel, jog::Pendant, plots::Plots,
-    robot::RobotEditor,
+    bench::BenchPanel, cspace::CSpacePanel, film::FilmExport, ik::IkPanel, jog::Pendant,
+    plots::Plots, robot::RobotEditor,
 };
 use replay::{Mode, Replay};
 use state::Model;
@@ -124,6 +124,7 @@ pub struct ArmvizApp {
     ik: IkPanel,
     tree_display: TreeDisplay,
     film: FilmExport,
+    bench: BenchPanel,
     plots: Plots,
     live: Live,
     /// The path field of the file bar.
@@ -193,6 +194,7 @@ impl ArmvizApp {
             ik: IkPanel::default(),
             tree_display: TreeDisplay::default(),
             film: FilmExport::default(),
+            bench: BenchPanel::default(),
             plots: Plots {
                 quantity: panels::plots::Quantity::Position,
             },
@@ -612,6 +614,9 @@ impl ArmvizApp {
                 .show(ui, |ui| {
                     panels::trajectory::show(ui, &mut self.model);
                 });
+            CollapsingHeader::new("Bench")
+                .default_open(false)
+                .show(ui, |ui| self.bench.show(ui, &self.model));
         });
     }
 

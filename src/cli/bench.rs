@@ -9,8 +9,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use super::CliError;
-use crate::collision::{CollisionWorld, WorldOptions};
-use crate::plan::{self, Algorithm, PlannerConfig};
+use super::bench_plot;
+use crate::collision::WorldOptions;
+use crate::plan::Algorithm;
+use crate::scene::bench::{PlannerRuns, QueryOutcome, percentile, run_query};
 use crate::scene::{BUILTIN_SCENES, Scene, builtin_scene};
 
 /// One row of the table: a scene and a planner over `queries` seeds.
@@ -33,6 +35,37 @@ struct Row {
     us_per_edge: f64,
 }
 
+impl Row {
+    fn of(runs: &PlannerRuns) -> Self {
+        let results = &runs.queries;
+        let column = |f: &dyn Fn(&QueryOutcome) -> f64, only_solved: bool| -> Vec<f64> {
+            results
+                .iter()
+                .filter(|q| q.solved || !only_solved)
+                .map(f)
+                .collect()
+        };
+        let total_ms: f64 = results.iter().map(|q| q.ms).sum();
+        let total_checks: u64 = results.iter().map(|q| q.checks).sum();
+        let total_edges: u64 = results.iter().map(|q| q.edges).sum();
+        Row {
+            scene: runs.scene.clone(),
+            planner: runs.planner.name(),
+            queries: results.len(),
+            success_rate: runs.success_rate(),
+            median_ms: percentile(&mut column(&|q| q.ms, false), 0.5),
+            p90_ms: percentile(&mut column(&|q| q.ms, false), 0.9),
+            median_nodes: percentile(&mut column(&|q| q.nodes as f64, false), 0.5),
+            median_checks: percentile(&mut column(&|q| q.checks as f64, false), 0.5),
+            median_path_length: percentile(&mut column(&|q| q.path_length, true), 0.5),
+            median_shortened_length: percentile(&mut column(&|q| q.shortened_length, true), 0.5),
+            checks_per_second: total_checks as f64 / (total_ms / 1e3),
+            ns_per_check: total_ms * 1e6 / total_checks.max(1) as f64,
+            us_per_edge: total_ms * 1e3 / total_edges.max(1) as f64,
+        }
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct BenchArgs {
     scenes: Vec<PathBuf>,
@@ -52,54 +85,9 @@ pub struct BenchArgs {
     /// JSON Lines instead of a table.
     #[arg(long)]
     json: bool,
-}
-
-struct Query {
-    solved: bool,
-    ms: f64,
-    nodes: u64,
-    checks: u64,
-    edges: u64,
-    path_length: f64,
-    shortened_length: f64,
-}
-
-fn percentile(values: &mut [f64], p: f64) -> f64 {
-    if values.is_empty() {
-        return f64::NAN;
-    }
-    values.sort_by(f64::total_cmp);
-    let rank = ((values.len() - 1) as f64 * p).round() as usize;
-    values[rank]
-}
-
-fn run_query(
-    scene: &Scene,
-    world: &CollisionWorld,
-    goal: &[f64],
-    algorithm: Algorithm,
-    seed: u64,
-) -> Query {
-    let config = PlannerConfig {
-        algorithm,
-        seed,
-        ..scene.planner.clone()
-    };
-    let searched = scene.search_to(world, goal, &config);
-    let stats = &searched.result.stats;
-    let (path_length, shortened_length) = match (&searched.result.path, &searched.shortened) {
-        (Ok(path), Some(short)) => (plan::path_length(path), plan::path_length(short)),
-        _ => (f64::NAN, f64::NAN),
-    };
-    Query {
-        solved: searched.result.path.is_ok(),
-        ms: searched.search_ms,
-        nodes: stats.nodes,
-        checks: stats.collision_checks,
-        edges: stats.edges,
-        path_length,
-        shortened_length,
-    }
+    /// Also draw box plots (search time, path length) per scene and planner to this PNG.
+    #[arg(long, value_name = "FILE.png")]
+    plot: Option<PathBuf>,
 }
 
 pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
@@ -141,50 +129,30 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
         .num_threads(args.threads)
         .build()
         .map_err(|e| CliError::job(format!("cannot start {} threads: {e}", args.threads)))?;
-    let mut rows = Vec::new();
+    let mut runs = Vec::new();
     for scene in &loaded {
         let goal = scene
             .goal_configuration()
             .map_err(|f| CliError::job(format!("{}: {}", scene.name, f.describe(scene))))?;
         let world = scene.collision_world();
         for &algorithm in &algorithms {
-            let results: Vec<Query> = pool.install(|| {
+            let queries = pool.install(|| {
                 (1..=queries as u64)
                     .into_par_iter()
                     .map(|seed| run_query(scene, &world, &goal, algorithm, seed))
                     .collect()
             });
-            let solved: Vec<&Query> = results.iter().filter(|q| q.solved).collect();
-            let column = |f: &dyn Fn(&Query) -> f64, only_solved: bool| -> Vec<f64> {
-                if only_solved {
-                    solved.iter().map(|q| f(q)).collect()
-                } else {
-                    results.iter().map(f).collect()
-                }
-            };
-            let total_ms: f64 = results.iter().map(|q| q.ms).sum();
-            let total_checks: u64 = results.iter().map(|q| q.checks).sum();
-            let total_edges: u64 = results.iter().map(|q| q.edges).sum();
-            rows.push(Row {
+            runs.push(PlannerRuns {
                 scene: scene.name.clone(),
-                planner: algorithm.name(),
+                planner: algorithm,
                 queries,
-                success_rate: solved.len() as f64 / queries as f64,
-                median_ms: percentile(&mut column(&|q| q.ms, false), 0.5),
-                p90_ms: percentile(&mut column(&|q| q.ms, false), 0.9),
-                median_nodes: percentile(&mut column(&|q| q.nodes as f64, false), 0.5),
-                median_checks: percentile(&mut column(&|q| q.checks as f64, false), 0.5),
-                median_path_length: percentile(&mut column(&|q| q.path_length, true), 0.5),
-                median_shortened_length: percentile(
-                    &mut column(&|q| q.shortened_length, true),
-                    0.5,
-                ),
-                checks_per_second: total_checks as f64 / (total_ms / 1e3),
-                ns_per_check: total_ms * 1e6 / total_checks.max(1) as f64,
-                us_per_edge: total_ms * 1e3 / total_edges.max(1) as f64,
             });
         }
     }
+    if let Some(path) = &args.plot {
+        bench_plot::write(path, &runs)?;
+    }
+    let rows: Vec<Row> = runs.iter().map(Row::of).collect();
     if args.json {
         for row in &rows {
             println!(

@@ -2,6 +2,7 @@
 //! 2 bad input; every failure prints one line on stderr.
 
 mod bench;
+mod bench_plot;
 mod check;
 mod cspace;
 mod cspace_png;

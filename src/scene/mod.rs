@@ -1,6 +1,7 @@
 //! Scene and robot files (README, "Files"): reading, validation, writing, and the built-in assets.
 
 mod assets;
+pub mod bench;
 mod check;
 mod error;
 mod file;

@@ -35,6 +35,7 @@ pub use tree::{Extension, Marks, TreeDisplay, TreeGeometry, TreeStep};
 
 use glam::Vec3;
 
+use crate::plan::Algorithm;
 use crate::render::OrbitCamera;
 use crate::robot::Robot;
 
@@ -46,6 +47,16 @@ pub fn default_camera() -> OrbitCamera {
         elevation: 22f32.to_radians(),
         distance: 2.2,
         ..OrbitCamera::default()
+    }
+}
+
+/// Each planner's colour wherever planners are compared (`bench --plot`, the Bench panel),
+/// sRGB: told apart by hue and by lightness.
+pub fn planner_colour(algorithm: Algorithm) -> [u8; 3] {
+    match algorithm {
+        Algorithm::Rrt => [224, 128, 40],
+        Algorithm::RrtConnect => [40, 110, 200],
+        Algorithm::RrtStar => [150, 60, 170],
     }
 }
 

@@ -1,5 +1,6 @@
 //! The side and bottom panels, one file each, and the small widgets they share.
 
+pub mod bench;
 pub mod cspace;
 pub mod dialogs;
 pub mod files;

@@ -12,6 +12,7 @@ use super::{ArmvizApp, Startup};
 use crate::scene::{Goal, JointLimit, Scene, builtin_scene};
 use scratch::scratch;
 
+mod bench;
 mod cspace;
 mod film;
 mod ghosts;
