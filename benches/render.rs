@@ -48,7 +48,7 @@ fn frame(tree: &(Vec<Vec3>, Vec<Option<usize>>, Vec<u32>)) -> Frame {
             .spheres
             .push(SphereInstance::new(c, 0.15, palette::OBSTACLE));
     }
-    frame.push_tree(&tree.0, &tree.1, &tree.2);
+    frame.push_tree(&tree.0, &tree.1, &tree.2, None);
     frame
 }
 
@@ -62,7 +62,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("frame_refill_100k_edge_tree", |b| {
         b.iter(|| {
             kept.lines.clear();
-            kept.push_tree(black_box(&tree.0), &tree.1, &tree.2);
+            kept.push_tree(black_box(&tree.0), &tree.1, &tree.2, None);
             black_box(kept.lines.len())
         })
     });

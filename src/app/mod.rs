@@ -640,7 +640,13 @@ impl ArmvizApp {
             CollapsingHeader::new("Tree display")
                 .default_open(false)
                 .show(ui, |ui| {
-                    panels::tree_display::show(ui, &mut self.tree_display)
+                    let iterations = self
+                        .model
+                        .plan
+                        .as_ref()
+                        .and_then(|p| p.log())
+                        .map(|log| log.iterations());
+                    panels::tree_display::show(ui, &mut self.tree_display, iterations)
                 });
             CollapsingHeader::new("C-space")
                 .default_open(false)

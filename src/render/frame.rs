@@ -178,13 +178,33 @@ impl Frame {
     }
 
     /// Appends the edges of a tree, coloured by iteration; see [`tree_segments`].
-    pub fn push_tree(&mut self, positions: &[Vec3], parents: &[Option<usize>], iterations: &[u32]) {
-        extend_tree_segments(&mut self.lines, positions, parents, iterations);
+    pub fn push_tree(
+        &mut self,
+        positions: &[Vec3],
+        parents: &[Option<usize>],
+        iterations: &[u32],
+        fade_at: Option<u32>,
+    ) {
+        extend_tree_segments(&mut self.lines, positions, parents, iterations, fade_at);
     }
 }
 
+/// The opacity of an edge `age` iterations old when the newest is `span` old: the square of
+/// what is left of the span, so most of the tree is faint and the last growth stands out,
+/// never quite invisible.
+pub fn faded_alpha(age: u32, span: u32) -> f32 {
+    const FAINTEST: f32 = 0.12;
+    if span == 0 {
+        return 1.0;
+    }
+    let left = 1.0 - (age.min(span) as f32 / span as f32);
+    FAINTEST + (1.0 - FAINTEST) * left * left
+}
+
 /// One segment per non-root node, from its parent to it, coloured by the node's iteration
-/// through [`colormap`] (earliest dark violet, latest yellow) so growth reads at a glance.
+/// through [`colormap`] (earliest dark violet, latest yellow) so growth reads at a glance;
+/// with `fade_at` (the current iteration) older edges are also more transparent
+/// ([`faded_alpha`]).
 ///
 /// `positions`, `parents` and `iterations` are indexed by node; roots have parent `None`.
 /// Panics if the slices differ in length or a parent index is out of range.
@@ -192,9 +212,10 @@ pub fn tree_segments(
     positions: &[Vec3],
     parents: &[Option<usize>],
     iterations: &[u32],
+    fade_at: Option<u32>,
 ) -> Vec<LineSegment> {
     let mut out = Vec::new();
-    extend_tree_segments(&mut out, positions, parents, iterations);
+    extend_tree_segments(&mut out, positions, parents, iterations, fade_at);
     out
 }
 
@@ -203,6 +224,7 @@ fn extend_tree_segments(
     positions: &[Vec3],
     parents: &[Option<usize>],
     iterations: &[u32],
+    fade_at: Option<u32>,
 ) {
     assert_eq!(positions.len(), parents.len(), "one parent per node");
     assert_eq!(positions.len(), iterations.len(), "one iteration per node");
@@ -221,7 +243,12 @@ fn extend_tree_segments(
     for ((&b, parent), &iteration) in positions.iter().zip(parents).zip(iterations) {
         if let Some(p) = *parent {
             let step = ((iteration - lo) as f32 * scale + 0.5) as usize;
-            out.push(LineSegment::new(positions[p], b, lut[step.min(255)]));
+            let mut color = lut[step.min(255)];
+            if let Some(now) = fade_at {
+                let span = now.saturating_sub(lo.min(now));
+                color[3] = faded_alpha(now.saturating_sub(iteration), span);
+            }
+            out.push(LineSegment::new(positions[p], b, color));
         }
     }
 }
@@ -313,8 +340,26 @@ mod tests {
             .collect();
         let parents = [None, Some(0), Some(1), None, Some(3), Some(0), Some(4)];
         let iterations = [0, 5, 9, 0, 2, 7, 12];
-        let segs = tree_segments(&positions, &parents, &iterations);
+        let segs = tree_segments(&positions, &parents, &iterations, None);
         assert_eq!(segs.len(), 7 - 2, "one segment per non-root node");
+        assert!(
+            segs.iter().all(|s| s.color[3] == 1.0),
+            "opaque unless faded"
+        );
+        // Faded at iteration 12: the newest edge opaque, older ones ever fainter.
+        let faded = tree_segments(&positions, &parents, &iterations, Some(12));
+        let alpha_of = |it: u32| {
+            let k = (0..7)
+                .filter(|&i| parents[i].is_some())
+                .position(|i| iterations[i] == it);
+            faded[k.expect("an edge")].color[3]
+        };
+        assert_eq!(alpha_of(12), 1.0);
+        assert!(alpha_of(9) < 1.0 && alpha_of(7) < alpha_of(9) && alpha_of(2) < alpha_of(5));
+        assert!(alpha_of(2) >= 0.12, "never invisible");
+        for (a, b) in segs.iter().zip(&faded) {
+            assert_eq!((a.a, a.b, &a.color[..3]), (b.a, b.b, &b.color[..3]));
+        }
 
         let children: Vec<usize> = (0..7).filter(|&i| parents[i].is_some()).collect();
         for (seg, &child) in segs.iter().zip(&children) {

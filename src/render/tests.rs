@@ -613,7 +613,7 @@ fn sample_scene(tree_nodes: usize) -> Frame {
         parents.push(Some(nearest));
     }
     let iterations: Vec<u32> = (0..positions.len() as u32).collect();
-    frame.push_tree(&positions, &parents, &iterations);
+    frame.push_tree(&positions, &parents, &iterations, None);
 
     let goal = Vec3::new(-0.45, 0.1, 0.3);
     let path = [

@@ -5,7 +5,7 @@
 use glam::{Mat4, Vec3};
 
 use super::tool_point;
-use super::tree::{Extension, Marks, TreeDisplay, TreeStep};
+use super::tree::{Extension, Marks, TreeDisplay, TreeEdges, TreeStep};
 use crate::collision::{CheckReport, CollisionWorld, Contact, PosedCylinder, Scratch};
 use crate::plan::NO_NODE;
 use crate::render::{
@@ -88,9 +88,9 @@ fn mat4(pose: &Pose) -> Mat4 {
 }
 
 /// The tree's edges as they stood after the step's iteration, coloured by age; `display`
-/// says which.
+/// says which, whether old ones fade and how many at most.
 fn draw_tree(frame: &mut Frame, step: TreeStep, display: TreeDisplay) {
-    if display == TreeDisplay::Hidden {
+    if display.edges == TreeEdges::Hidden {
         return;
     }
     let snapshot = step.log.snapshot(step.iteration);
@@ -99,19 +99,38 @@ fn draw_tree(frame: &mut Frame, step: TreeStep, display: TreeDisplay) {
         .iter()
         .map(|p| (*p != NO_NODE).then_some(*p as usize))
         .collect();
-    if display == TreeDisplay::Branch {
-        let mut branch = vec![None; n];
-        let mut node = step.current_node().filter(|&k| k < n);
-        while let Some(k) = node {
-            branch[k] = parents[k];
-            node = parents[k];
-        }
-        parents = branch;
+    let mut branch = vec![false; n];
+    let mut node = step.current_node().filter(|&k| k < n);
+    while let Some(k) = node {
+        branch[k] = true;
+        node = parents[k];
     }
+    if display.edges == TreeEdges::Branch {
+        for (parent, &on_branch) in parents.iter_mut().zip(&branch) {
+            if !on_branch {
+                *parent = None;
+            }
+        }
+    }
+    if let Some(limit) = display.max_edges {
+        let edges = parents.iter().filter(|p| p.is_some()).count();
+        let on_branch = branch.iter().filter(|&&b| b).count();
+        // Every k-th node keeps its edge; the branch the replay follows stays whole.
+        let every = edges
+            .div_ceil(limit.saturating_sub(on_branch).max(1))
+            .max(1);
+        for (k, parent) in parents.iter_mut().enumerate() {
+            if k % every != 0 && !branch[k] {
+                *parent = None;
+            }
+        }
+    }
+    let fade_after = display.fade_by_age.then_some(step.iteration as u32);
     frame.push_tree(
         &step.geometry.positions[..n],
         &parents,
         &step.geometry.iterations[..n],
+        fade_after,
     );
 }
 

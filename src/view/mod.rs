@@ -31,7 +31,7 @@ pub use ghosts::{
     goal_solutions, solution_ghosts,
 };
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};
-pub use tree::{Extension, Marks, TreeDisplay, TreeGeometry, TreeStep};
+pub use tree::{Extension, Marks, TreeDisplay, TreeEdges, TreeGeometry, TreeStep};
 
 use glam::Vec3;
 

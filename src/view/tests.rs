@@ -323,3 +323,56 @@ fn seed_with_a_blocked_elbow() -> Scene {
     });
     scene
 }
+
+#[test]
+fn decimation_keeps_the_branch_and_at_most_the_budget_and_fading_dims_old_edges() {
+    let (scene, _, _) = seed();
+    let world = scene.collision_world();
+    let timeline = timeline();
+    let k = timeline.iterations() - 1;
+    let shown = timeline.show(Moment::Tree(k), &scene.start);
+    let frame_with = |display: TreeDisplay| {
+        let mut view = shown.in_scene(scene, &world, default_camera());
+        view.tree_display = display;
+        build_frame(&view)
+    };
+    let display = |edges, fade_by_age, max_edges| TreeDisplay {
+        edges,
+        fade_by_age,
+        max_edges,
+    };
+    let hidden = frame_with(display(TreeEdges::Hidden, false, None))
+        .lines
+        .len();
+    let whole = frame_with(display(TreeEdges::All, false, None));
+    let branch = frame_with(display(TreeEdges::Branch, false, None));
+    let edges = whole.lines.len() - hidden;
+    let depth = branch.lines.len() - hidden;
+    let budget = 250;
+    assert!(
+        edges > 2 * budget && depth > 2 && depth < budget,
+        "{edges} edges, depth {depth}"
+    );
+    let decimated = frame_with(display(TreeEdges::All, false, Some(budget)));
+    let kept = decimated.lines.len() - hidden;
+    assert!(
+        kept <= budget && kept > depth,
+        "{kept} of {edges} kept, depth {depth}"
+    );
+    // The tree's lines come first in the frame: the branch's are all among the kept ones.
+    for line in &branch.lines[..depth] {
+        assert!(
+            decimated.lines[..kept]
+                .iter()
+                .any(|l| (l.a, l.b) == (line.a, line.b)),
+            "the branch is kept whole"
+        );
+    }
+    let faded = frame_with(display(TreeEdges::All, true, None));
+    let alphas: Vec<f32> = faded.lines[..edges].iter().map(|l| l.color[3]).collect();
+    assert!(whole.lines[..edges].iter().all(|l| l.color[3] == 1.0));
+    let (faintest, strongest) = alphas
+        .iter()
+        .fold((1.0f32, 0.0f32), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+    assert!(faintest < 0.3 && strongest == 1.0, "{faintest} {strongest}");
+}

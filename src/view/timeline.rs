@@ -104,7 +104,7 @@ impl Shown<'_> {
             q: &self.q,
             camera,
             tree: self.tree,
-            tree_display: TreeDisplay::All,
+            tree_display: TreeDisplay::default(),
             path: self.path,
             trail: self.trail,
             selected_obstacle: None,

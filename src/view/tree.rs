@@ -47,16 +47,27 @@ pub struct TreeStep<'a> {
     pub mark: bool,
 }
 
-/// How much of the tree the 3D view draws: all of it hides the arm in a big search, and the
-/// branch to the current node is what the arm would follow back to the start.
+/// Which of the tree's edges the 3D view draws: all of them hide the arm in a big search, and
+/// the branch to the current node is what the arm would follow back to the start.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum TreeDisplay {
+pub enum TreeEdges {
     #[default]
     All,
     /// Only the edges from the current node back to its root.
     Branch,
     /// No edges; the iteration's marks stay.
     Hidden,
+}
+
+/// How the 3D view draws the tree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TreeDisplay {
+    pub edges: TreeEdges,
+    /// Older edges fade out, so the growth of the last iterations stands out.
+    pub fade_by_age: bool,
+    /// Draw at most this many edges: every k-th node's, and the branch to the current node
+    /// whole (beyond the budget where the branch alone is longer).
+    pub max_edges: Option<usize>,
 }
 
 /// What one iteration of the search did, in joint space: the replay marks it.

@@ -61,4 +61,17 @@ fn the_tree_display_draws_the_whole_tree_the_branch_or_no_edges() {
     let all = lines(&mut h, "Whole tree");
     assert_eq!(all - hidden, edges);
     assert_eq!(branch - hidden, depth);
+    let faint = |h: &egui_kittest::Harness<'_, super::ArmvizApp>| {
+        let lines = h.state().scene_frame().lines;
+        lines.iter().filter(|l| l.color[3] < 0.5).count()
+    };
+    assert_eq!(faint(&h), 0, "every edge opaque");
+    h.get_by_label("Fade by age").click();
+    h.run();
+    assert!(faint(&h) > edges / 4, "the older edges fade: {}", faint(&h));
+    h.get_by_label("iteration 0").scroll_to_me();
+    assert!(
+        h.query_by_label(&format!("iteration {}", iterations - 1))
+            .is_some()
+    );
 }
