@@ -501,6 +501,16 @@ impl ArmvizApp {
         if interaction.moved || interaction.released {
             self.live_replan(interaction.released);
         }
+        if let Some(ray) = interaction.missed_click
+            && self.ik.draws_ghosts()
+        {
+            self.ik.refresh(&self.model);
+            if let Some(k) = self.ik.ghost_under(&self.model, ray)
+                && let Some(message) = self.ik.click_ghost(&mut self.model, k)
+            {
+                self.notice = Some(message);
+            }
+        }
         if std::mem::take(&mut self.fit_pending) || interaction.fit {
             self.fit_view(rect.size());
         }

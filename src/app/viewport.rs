@@ -119,6 +119,8 @@ pub struct Interaction {
     pub released: bool,
     /// A double click asked to fit the view.
     pub fit: bool,
+    /// A click that hit no obstacle: its ray (origin, unit direction), for the ghosts.
+    pub missed_click: Option<(Vec3, Vec3)>,
 }
 
 /// How much one wheel notch zooms: the distance times this (in) or divided by it (out).
@@ -191,6 +193,9 @@ impl Viewport {
             && let Some(p) = response.interact_pointer_pos()
         {
             model.selected = self.pick(model, local(p), size);
+            if model.selected.is_none() {
+                out.missed_click = Some(self.camera.ray(local(p), size));
+            }
         }
         if response.drag_started_by(PointerButton::Primary)
             && let Some(press) = ui.input(|i| i.pointer.press_origin())
@@ -301,6 +306,25 @@ impl Viewport {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(k, _)| k)
     }
+}
+
+/// Distance along the ray to its closest approach to the segment `a`–`b`, when that approach
+/// is within `radius` and in front of the origin: a capsule around a link, close enough to a
+/// cylinder for picking with the pointer.
+pub fn ray_capsule(origin: Vec3, dir: Vec3, a: Vec3, b: Vec3, radius: f32) -> Option<f32> {
+    let axis = b - a;
+    let w = origin - a;
+    let (aa, ad, aw, dw) = (axis.dot(axis), axis.dot(dir), axis.dot(w), dir.dot(w));
+    // The ray at t and the segment at s are closest where both differences are orthogonal.
+    let denominator = aa - ad * ad;
+    let s = if denominator > 1e-12 {
+        ((aw - ad * dw) / denominator).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let t = (a + axis * s - origin).dot(dir);
+    let gap = (origin + dir * t - (a + axis * s)).length();
+    (t > 0.0 && gap <= radius).then_some(t)
 }
 
 /// Distance along the ray to its first hit with the sphere, if any in front of the origin.

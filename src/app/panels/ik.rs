@@ -2,11 +2,14 @@
 //! with what), shown as ghost arms in the 3D view; one of them can be made the goal.
 
 use egui::{Grid, RichText, Ui};
+use glam::Vec3;
 
 use super::jog::contacts;
 use super::{ERROR_COLOR, OK_COLOR, fixed_line};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone};
+use crate::app::viewport::ray_capsule;
+use crate::collision::Scratch;
 use crate::render::CylinderInstance;
 use crate::scene::Goal;
 use crate::view::{IkSolution, goal_solutions, solution_ghosts};
@@ -93,6 +96,56 @@ impl IkPanel {
             Some(one) => solution_ghosts(&model.world, std::slice::from_ref(one), Some(0)),
             None => Vec::new(),
         }
+    }
+
+    /// The drawn ghost a pointer ray (origin, unit direction) hits first, if any.
+    pub fn ghost_under(&self, model: &Model, ray: (Vec3, Vec3)) -> Option<usize> {
+        let highlighted = self.hovered.or(self.selected);
+        let drawn: Vec<usize> = if self.show_ghosts {
+            (0..self.solutions.len()).collect()
+        } else {
+            highlighted.into_iter().collect()
+        };
+        let mut scratch = Scratch::default();
+        let mut nearest: Option<(usize, f32)> = None;
+        for k in drawn {
+            let Some(solution) = self.solutions.get(k) else {
+                continue;
+            };
+            for c in model.world.pose_cylinders(&solution.q, &mut scratch) {
+                let point =
+                    |p: nalgebra::Point3<f64>| Vec3::new(p.x as f32, p.y as f32, p.z as f32);
+                let (a, b) = (point(c.base), point(c.base + c.axis * c.length));
+                if let Some(t) = ray_capsule(ray.0, ray.1, a, b, c.radius as f32)
+                    && nearest.is_none_or(|(_, best)| t < best)
+                {
+                    nearest = Some((k, t));
+                }
+            }
+        }
+        nearest.map(|(k, _)| k)
+    }
+
+    /// A click on ghost `k` in the 3D view: a free one becomes the goal, a colliding one is
+    /// selected (it cannot be the goal). What happened, for the status bar.
+    pub fn click_ghost(&mut self, model: &mut Model, k: usize) -> Option<Message> {
+        let solution = self.solutions.get(k)?;
+        let name = format!("solution {} ({})", k + 1, solution.label(k));
+        self.selected = Some(k);
+        if solution.collides() {
+            let why = contacts(&solution.report, &model.scene.robot);
+            return Some(Message::new(
+                format!("{name} collides ({why}): it cannot be the goal"),
+                Tone::Bad,
+            ));
+        }
+        if self.current == Some(k) {
+            return Some(Message::new(format!("{name} is the goal"), Tone::Plain));
+        }
+        let q = solution.q.clone();
+        use_as_goal(model, &q);
+        self.refresh(model);
+        Some(Message::new(format!("{name} is now the goal"), Tone::Good))
     }
 
     /// Called every frame before the panel: a collapsed panel has no row under the pointer.

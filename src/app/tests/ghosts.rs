@@ -210,3 +210,59 @@ fn the_replay_shows_faint_start_and_goal_ghosts_unless_unticked() {
     h.run();
     assert!(colours(&h).is_empty());
 }
+
+#[test]
+fn clicking_a_free_ghost_in_the_3d_view_makes_it_the_goal() {
+    let mut h = harness(seed());
+    open_section(&mut h);
+    h.get_by_label("Show ghosts").click();
+    h.run();
+    let view = h.get_by_label("3D view").rect();
+    let size = glam::Vec2::new(view.width(), view.height());
+    let current = h.state().ik.current().expect("the seed's goal is listed");
+    // A free solution other than the goal, and a pixel on one of its links that no other
+    // ghost or ball covers: the projection of the link's middle.
+    let pick = {
+        let app = h.state();
+        let camera = app.viewport.camera;
+        let mut scratch = crate::collision::Scratch::default();
+        app.ik
+            .solutions()
+            .iter()
+            .enumerate()
+            .filter(|(k, s)| *k != current && !s.collides())
+            .find_map(|(k, s)| {
+                let links = app.model.world.pose_cylinders(&s.q, &mut scratch).to_vec();
+                links.iter().find_map(|c| {
+                    let middle = c.base + c.axis * (0.5 * c.length);
+                    let middle = glam::Vec3::new(middle.x as f32, middle.y as f32, middle.z as f32);
+                    let pixel = camera.project(middle, size)?;
+                    let ray = camera.ray(pixel, size);
+                    let clear = app.model.scene.obstacles.iter().all(|b| {
+                        let centre = glam::Vec3::from_array(b.center.map(|v| v as f32));
+                        let along = (centre - ray.0).dot(ray.1);
+                        (ray.0 + ray.1 * along - centre).length() > b.radius as f32
+                    });
+                    (clear && app.ik.ghost_under(&app.model, ray) == Some(k)).then_some((k, pixel))
+                })
+            })
+    };
+    let (k, pixel) = pick.expect("some free ghost shows a link in the open");
+    let goal_q = h.state().ik.solutions()[k].q.clone();
+    let at = egui::Pos2::new(view.left() + pixel.x, view.top() + pixel.y);
+    h.hover_at(at);
+    h.drag_at(at);
+    h.step();
+    h.drop_at(at);
+    h.run();
+    let goal = h.state().model.scene.goal_configuration().expect("a goal");
+    let gap = goal
+        .iter()
+        .zip(&goal_q)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(gap < 1e-9, "solution {} is the goal: {gap}", k + 1);
+    assert_eq!(h.state().ik.current(), Some(k));
+    let notice = &h.state().notice.as_ref().expect("a notice").text;
+    assert!(notice.ends_with("is now the goal"), "{notice}");
+}
