@@ -158,13 +158,15 @@ impl CollisionWorld {
         scratch.margins.resize(self.cylinder_count(), 0.0);
         let min_interval = MIN_INTERVAL * (span[1] - span[0]).abs().max(f64::MIN_POSITIVE);
         scratch.checks = 0;
-        let mut radius_at = |s: f64, scratch: &mut EdgeScratch| {
+        let mut radius_at = |s: f64, need: f64, scratch: &mut EdgeScratch| {
             scratch.q.clear();
             config_at(s, &mut scratch.q);
-            self.free_radius(scratch)
+            self.free_radius(scratch, need)
         };
+        // A radius counts only up to the length of the intervals it ends (see `free_radius`).
+        let whole = (span[1] - span[0]).abs();
         let verdict = 'search: {
-            let r0 = match radius_at(span[0], scratch) {
+            let r0 = match radius_at(span[0], whole, scratch) {
                 Ok(r) => r,
                 Err(contact) => {
                     break 'search EdgeVerdict::Collides {
@@ -173,7 +175,7 @@ impl CollisionWorld {
                     };
                 }
             };
-            let r1 = match radius_at(span[1], scratch) {
+            let r1 = match radius_at(span[1], whole, scratch) {
                 Ok(r) => r,
                 Err(contact) => {
                     break 'search EdgeVerdict::Collides {
@@ -192,7 +194,7 @@ impl CollisionWorld {
                 if s1 - s0 < min_interval || scratch.checks >= MAX_CHECKS {
                     break 'search EdgeVerdict::Unproven { s: mid };
                 }
-                match radius_at(mid, scratch) {
+                match radius_at(mid, mid - s0, scratch) {
                     Ok(rm) => {
                         scratch.queue.push_back((s0, r0, mid, rm));
                         scratch.queue.push_back((mid, rm, s1, r1));
@@ -208,16 +210,22 @@ impl CollisionWorld {
         }
     }
 
-    /// Free radius, in curve parameter, around the configuration in `scratch.q`; the
-    /// contact (with its true distance) when it is closer than the clearance.
+    /// Free radius, in curve parameter, around the configuration in `scratch.q`, up to
+    /// `need`; the contact (with its true distance) when it is closer than the clearance.
     ///
-    /// A self pair only needs its exact distance when its capsule bound could shorten the
-    /// radius found so far; the bracket stops as soon as it cannot.
-    fn free_radius(&self, scratch: &mut EdgeScratch) -> Result<f64, Contact> {
+    /// The cover only asks whether the radii at an interval's ends add up to its length, and
+    /// every interval a radius ends is at most `need` long, so a radius of `need` covers as
+    /// much as any larger one: obstacles and pairs farther than that radius asks are not
+    /// measured. A self pair only needs its exact distance when its capsule bound could
+    /// shorten the radius found so far; the bracket stops as soon as it cannot.
+    fn free_radius(&self, scratch: &mut EdgeScratch, need: f64) -> Result<f64, Contact> {
         scratch.checks += 1;
         let clearance = self.clearance();
         let cylinders = self.pose_cylinders(&scratch.q, &mut scratch.check);
-        let worst = self.static_margins(cylinders, &mut scratch.margins);
+        let weights = &scratch.weights;
+        let worst = self.static_margins(cylinders, &mut scratch.margins, |k| {
+            clearance + need * weights[k]
+        });
         if let Some(contact) = worst.filter(|w| self.margin(w) < 0.0) {
             return Err(contact);
         }
@@ -226,13 +234,20 @@ impl CollisionWorld {
             .iter()
             .zip(&scratch.weights)
             .map(|(m, w)| if *w > 0.0 { m / w } else { f64::INFINITY })
-            .fold(f64::INFINITY, f64::min);
+            .fold(need, f64::min);
         for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {
             let [a, b] = pair.cylinders;
             let (ca, cb) = (&cylinders[a], &cylinders[b]);
             // Past this distance the pair neither collides nor shortens the radius.
             let enough = clearance + if w > 0.0 { radius * w } else { 0.0 };
-            if capsule_lower_bound(ca, cb) >= enough {
+            // Bounding spheres first: a subtraction and a product against the capsules'
+            // two divisions and a root, and most pairs of an arm are far apart.
+            let ((centre_a, reach_a), (centre_b, reach_b)) =
+                (ca.bounding_sphere(), cb.bounding_sphere());
+            let apart = enough + reach_a + reach_b;
+            if (centre_a - centre_b).norm_squared() >= apart * apart
+                || capsule_lower_bound(ca, cb) >= enough
+            {
                 continue;
             }
             let (lower, _) = cylinder_cylinder_bounds(ca, cb, enough, clearance);

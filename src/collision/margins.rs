@@ -23,7 +23,7 @@ impl CollisionWorld {
         margins: &mut [f64],
     ) -> Option<Contact> {
         let cylinders = self.pose_cylinders(q, scratch);
-        let worst = self.static_margins(cylinders, margins);
+        let worst = self.static_margins(cylinders, margins, |_| f64::INFINITY);
         let Some(closest_pair) = self.closest_pair(cylinders) else {
             return worst;
         };
@@ -68,10 +68,16 @@ impl CollisionWorld {
     }
 
     /// Margins against the static world (see [`Self::cylinder_margins`]); the worst contact.
+    ///
+    /// Obstacles farther from cylinder k than `enough(k)` (at least the clearance) are not
+    /// measured: its margin is then `enough(k) - clearance` unless the floor is nearer, a
+    /// lower bound that says what its user needs. Every contact closer than the clearance is
+    /// still found exactly, so the worst contact is the same whenever one collides.
     pub(super) fn static_margins(
         &self,
         cylinders: &[PosedCylinder],
         margins: &mut [f64],
+        enough: impl Fn(usize) -> f64,
     ) -> Option<Contact> {
         let clearance = self.clearance();
         let floor = self.options().floor;
@@ -82,8 +88,11 @@ impl CollisionWorld {
             .zip(margins.iter_mut())
             .enumerate()
         {
-            let mut contact = self.nearest_obstacle(k, cylinder).map(Contact::Obstacle);
-            let mut least = contact.map_or(f64::INFINITY, |c| c.distance() - clearance);
+            let limit = enough(k);
+            let mut contact = self
+                .nearest_obstacle(k, cylinder, limit)
+                .map(Contact::Obstacle);
+            let mut least = contact.map_or(limit - clearance, |c| c.distance() - clearance);
             if let Some(z) = floor
                 && !slot.is_static()
             {
@@ -106,13 +115,19 @@ impl CollisionWorld {
         worst.map(|(c, _)| c)
     }
 
-    /// The exact nearest active obstacle of cylinder `k`. Obstacles whose bounding spheres
-    /// are already farther than the best so far are skipped without the exact distance.
-    fn nearest_obstacle(&self, k: usize, cylinder: &PosedCylinder) -> Option<PairDistance> {
+    /// The exact nearest active obstacle of cylinder `k` nearer than `limit`. Obstacles whose
+    /// bounding spheres are already farther than the best so far (or the limit) are skipped
+    /// without the exact distance.
+    fn nearest_obstacle(
+        &self,
+        k: usize,
+        cylinder: &PosedCylinder,
+        limit: f64,
+    ) -> Option<PairDistance> {
         let (centre, reach) = cylinder.bounding_sphere();
         let mut best: Option<PairDistance> = None;
         for (j, obstacle) in self.active_obstacles() {
-            let best_distance = best.map_or(f64::INFINITY, |b| b.distance);
+            let best_distance = best.map_or(limit, |b| b.distance);
             let (c, r) = obstacle.bounding_sphere();
             let bound = best_distance + reach + r;
             if bound < f64::INFINITY && (c - centre).norm_squared() >= bound * bound {

@@ -45,9 +45,16 @@ pub struct PosedCylinder {
 
 impl PosedCylinder {
     /// Centre and radius of the smallest sphere enclosing the cylinder.
+    ///
+    /// The root of the sum of squares rather than `hypot`: lengths in metres cannot overflow,
+    /// and libm's `hypot` was a tenth of a configuration check (it runs per cylinder and
+    /// check); both round within an ulp.
     #[inline]
     pub fn bounding_sphere(&self) -> (Point3<f64>, f64) {
         let half = 0.5 * self.length;
-        (self.base + self.axis * half, half.hypot(self.radius))
+        (
+            self.base + self.axis * half,
+            (half * half + self.radius * self.radius).sqrt(),
+        )
     }
 }

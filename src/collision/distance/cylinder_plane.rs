@@ -13,7 +13,8 @@ use crate::collision::shapes::PosedCylinder;
 #[inline]
 pub fn cylinder_floor_height(cylinder: &PosedCylinder, floor_z: f64) -> f64 {
     let top = cylinder.base.z + cylinder.axis.z * cylinder.length;
-    let lowest =
-        cylinder.base.z.min(top) - cylinder.radius * cylinder.axis.x.hypot(cylinder.axis.y);
+    // The rim's reach below the axis end; a unit axis cannot overflow (see bounding_sphere).
+    let (x, y) = (cylinder.axis.x, cylinder.axis.y);
+    let lowest = cylinder.base.z.min(top) - cylinder.radius * (x * x + y * y).sqrt();
     lowest - floor_z
 }
