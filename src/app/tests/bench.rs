@@ -1,11 +1,9 @@
 //! The Bench panel: the chosen planners on the scene as it is, reported as the library
 //! measures them.
 
-use std::time::{Duration, Instant};
-
 use egui_kittest::kittest::Queryable;
 
-use super::{harness, seed};
+use super::{harness, seed, step_until};
 use crate::app::panels::fmt_num;
 use crate::plan::Algorithm;
 use crate::scene::bench::{percentile, run_query};
@@ -30,15 +28,7 @@ fn bench_panel_runs_the_chosen_planners_and_shows_what_they_measure() {
     h.run();
     h.get_by_label("Run bench").click();
     h.run();
-    let began = Instant::now();
-    while h.query_by_label("Run bench").is_none() {
-        assert!(
-            began.elapsed() < Duration::from_secs(120),
-            "no bench after two minutes"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
+    step_until(&mut h, "bench", |h| h.query_by_label("Run bench").is_some());
     h.run();
     // The same queries through the library: seeds 1..=3, search then shortening.
     let (world, goal) = (

@@ -1,12 +1,10 @@
 //! The C-space panel: its map arrives from the background thread and a click in it moves the
 //! pendant's joints I and J to the clicked values.
 
-use std::time::{Duration, Instant};
-
 use egui::{Modifiers, Pos2};
 use egui_kittest::kittest::Queryable;
 
-use super::{harness, seed};
+use super::{harness, seed, step_until};
 use crate::app::replay::Mode;
 
 /// Cells per side of the panel's default map.
@@ -21,17 +19,10 @@ fn a_click_in_the_cspace_map_moves_joints_i_and_j_there() {
     h.get_by_label("C-space map").scroll_to_me();
     h.run();
     // Without a plan the slice is of joints 1 and 2; the map comes from its own thread.
-    let began = Instant::now();
-    while h.query_by_label_contains("q1 across, q2 up · ").is_none()
-        || h.query_by_label_contains("% free").is_none()
-    {
-        assert!(
-            began.elapsed() < Duration::from_secs(60),
-            "no map after a minute"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-        h.step();
-    }
+    step_until(&mut h, "map", |h| {
+        h.query_by_label_contains("q1 across, q2 up · ").is_some()
+            && h.query_by_label_contains("% free").is_some()
+    });
 
     let rect = h.get_by_label("C-space map").rect();
     let before = h.state().model.q.clone();

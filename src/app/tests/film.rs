@@ -1,13 +1,12 @@
 //! Export GIF: the replay filmed on its own thread into the path field's name with `.gif`.
 
 use std::io::Cursor;
-use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use image::AnimationDecoder;
 use image::codecs::gif::GifDecoder;
 
-use super::{harness, plan_and_pause, scratch, seed};
+use super::{harness, plan_and_pause, scratch, seed, step_until};
 
 #[test]
 fn export_gif_films_the_trajectory_to_the_path_field_with_gif() {
@@ -23,16 +22,8 @@ fn export_gif_films_the_trajectory_to_the_path_field_with_gif() {
     h.get_by_label("Export GIF").scroll_to_me();
     h.run();
     h.get_by_label("Export GIF").click();
-    let began = Instant::now();
     // The export ends with a notice: "wrote …" or "film …: why".
-    while h.state().notice.is_none() {
-        assert!(
-            began.elapsed() < Duration::from_secs(120),
-            "no film after two minutes"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
+    step_until(&mut h, "film", |h| h.state().notice.is_some());
     let notice = &h.state().notice.as_ref().expect("a notice").text;
     assert!(notice.starts_with("wrote"), "{notice}");
     let bytes = std::fs::read(&gif).expect("the GIF is written");

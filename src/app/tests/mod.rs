@@ -50,17 +50,27 @@ fn harness_stepping(scene: Scene, step_dt: f32) -> Harness<'static, ArmvizApp> {
         })
 }
 
-/// Steps until the worker's plan has arrived.
-fn wait_for_plan(h: &mut Harness<'_, ArmvizApp>) {
+/// Steps the window until `done` holds of it (a background thread's result has arrived);
+/// fails after two minutes, saying that no `what` came.
+fn step_until(
+    h: &mut Harness<'_, ArmvizApp>,
+    what: &str,
+    done: impl Fn(&Harness<'_, ArmvizApp>) -> bool,
+) {
     let began = Instant::now();
-    while h.state().model.plan.is_none() {
+    while !done(h) {
         assert!(
             began.elapsed() < Duration::from_secs(120),
-            "no plan after two minutes"
+            "no {what} after two minutes"
         );
         std::thread::sleep(Duration::from_millis(10));
         h.step();
     }
+}
+
+/// Steps until the worker's plan has arrived.
+fn wait_for_plan(h: &mut Harness<'_, ArmvizApp>) {
+    step_until(h, "plan", |h| h.state().model.plan.is_some());
     h.step();
 }
 

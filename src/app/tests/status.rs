@@ -1,27 +1,19 @@
 //! The status says what is true now: each message goes with the plan or the action it is
 //! about.
 
-use std::time::{Duration, Instant};
-
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-use super::{harness, seed};
+use super::{harness, seed, step_until};
 use crate::app::ArmvizApp;
 use crate::app::replay::Mode;
 use crate::collision::Ball;
 
 /// Steps until plan `number` has arrived.
 fn wait_for_plan_number(h: &mut Harness<'_, ArmvizApp>, number: u64) {
-    let began = Instant::now();
-    while h.state().model.plan.as_ref().map(|p| p.number) != Some(number) {
-        assert!(
-            began.elapsed() < Duration::from_secs(120),
-            "no plan #{number} after two minutes"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-        h.step();
-    }
+    step_until(h, &format!("plan #{number}"), |h| {
+        h.state().model.plan.as_ref().map(|p| p.number) == Some(number)
+    });
     h.step();
 }
 

@@ -7,7 +7,7 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glam::Vec3;
 
-use super::{harness, harness_stepping, plan_and_pause, scratch, seed};
+use super::{harness, harness_stepping, plan_and_pause, scratch, seed, step_until};
 use crate::app::ArmvizApp;
 use crate::app::panels::fmt_fixed;
 use crate::app::replay::Mode;
@@ -292,20 +292,12 @@ fn a_running_plan_shows_its_progress_and_cancel_stops_it() {
     h.run();
     h.get_by_label("Plan").click();
     h.step();
-    let began = std::time::Instant::now();
-    while h
-        .state()
-        .worker
-        .progress()
-        .is_none_or(|p| p.iterations < 10)
-    {
-        assert!(
-            began.elapsed() < std::time::Duration::from_secs(60),
-            "no progress after a minute"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(20));
-        h.step();
-    }
+    step_until(&mut h, "progress", |h| {
+        h.state()
+            .worker
+            .progress()
+            .is_some_and(|p| p.iterations >= 10)
+    });
     h.step();
     assert!(
         h.query_by_label_contains("/ 2000000 iterations ·")
