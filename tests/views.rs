@@ -258,4 +258,12 @@ fn bench_plot_draws_a_box_per_planner_placed_by_its_values() {
             "rrt-star was not asked for"
         );
     }
+    // A path that cannot become a file is refused before any planning.
+    let folder = dir.to_str().expect("utf-8 path");
+    let bad = binary::armviz(&["bench", "seed", "--queries", "1", "--plot", folder], "");
+    assert_one_line_exit_2(&bad, "is a folder");
+    let nowhere = dir.join("no-such-folder").join("bench.png");
+    let nowhere = nowhere.to_str().expect("utf-8 path");
+    let bad = binary::armviz(&["bench", "seed", "--queries", "1", "--plot", nowhere], "");
+    assert_one_line_exit_2(&bad, "no such folder");
 }

@@ -119,6 +119,9 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
             })
             .collect::<Result<_, _>>()?,
     };
+    if let Some(path) = &args.plot {
+        bench_plot::check_writable(path)?;
+    }
     if queries == 0 {
         return Err(CliError::input("--queries must be at least 1"));
     }
@@ -149,12 +152,19 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
             });
         }
     }
+    let rows: Vec<Row> = runs.iter().map(Row::of).collect();
+    print_rows(&rows, args.json)?;
+    // After the figures are out: a plot that cannot be written loses none of them.
     if let Some(path) = &args.plot {
         bench_plot::write(path, &runs)?;
     }
-    let rows: Vec<Row> = runs.iter().map(Row::of).collect();
-    if args.json {
-        for row in &rows {
+    Ok(())
+}
+
+/// The table, or JSON Lines.
+fn print_rows(rows: &[Row], json: bool) -> Result<(), CliError> {
+    if json {
+        for row in rows {
             println!(
                 "{}",
                 serde_json::to_string(row).map_err(|e| CliError::job(e.to_string()))?
@@ -176,7 +186,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
         "ns/check",
         "µs/edge"
     );
-    for r in &rows {
+    for r in rows {
         println!(
             "{:<10} {:<12} {:>6.0}% {:>10.3} {:>10.3} {:>8.0} {:>9.0} {:>8.3} {:>8.3} {:>10.0} {:>8.2}",
             r.scene,
