@@ -1,5 +1,6 @@
-//! Nearest neighbours (kd-tree against a linear scan by tree size), proven edges, and the
-//! planners on the seed scene (the physical world, and a proven edge also balls-only).
+//! Nearest neighbours (kd-tree against a linear scan by tree size), proven edges, the
+//! planners on the seed scene (the physical world, and a proven edge also balls-only), and
+//! the whole live replan of the seed scene: search, shortening, smoothing and its proof.
 
 use std::hint::black_box;
 
@@ -67,6 +68,16 @@ fn bench(c: &mut Criterion) {
             bench.iter(|| search(&world, &scene.start, &goal, black_box(&config)))
         });
     }
+    group.finish();
+
+    // What the window runs when an obstacle is dragged: the scene as it ships (its own
+    // planner, min-jerk, the whole model).
+    let seed = builtin_scene("seed").unwrap();
+    let mut group = c.benchmark_group("live_replan");
+    group.sample_size(20);
+    group.bench_function("seed", |bench| {
+        bench.iter(|| black_box(&seed).plan().expect("the seed scene is solvable"))
+    });
     group.finish();
 }
 
