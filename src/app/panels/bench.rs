@@ -19,6 +19,8 @@ use crate::view::planner_colour;
 
 const MAX_QUERIES: usize = 100;
 const PLOT_HEIGHT: f32 = 150.0;
+/// What a cancelled run leaves in place of its results (a warning, not an error).
+const CANCELLED: &str = "bench cancelled";
 
 /// A run in progress.
 struct Running {
@@ -104,7 +106,12 @@ impl BenchPanel {
             }
         }
         if let Some(error) = &self.error {
-            ui.colored_label(ERROR_COLOR, error);
+            let colour = if error == CANCELLED {
+                WARN_COLOR
+            } else {
+                ERROR_COLOR
+            };
+            ui.colored_label(colour, error);
         }
         if let Some(finished) = &self.finished {
             if finished.revision != model.revision {
@@ -187,7 +194,7 @@ fn measure(
         let mut outcomes = Vec::with_capacity(queries);
         for seed in 1..=queries as u64 {
             if cancel.load(Ordering::Relaxed) {
-                return Err("bench cancelled".to_string());
+                return Err(CANCELLED.to_string());
             }
             outcomes.push(run_query(scene, &world, &goal, algorithm, seed));
             tick();

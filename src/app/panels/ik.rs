@@ -9,10 +9,9 @@ use super::{ERROR_COLOR, OK_COLOR, fixed_line};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone};
 use crate::app::viewport::ray_capsule;
-use crate::collision::Scratch;
 use crate::render::CylinderInstance;
 use crate::scene::Goal;
-use crate::view::{IkSolution, goal_solutions, solution_ghosts};
+use crate::view::{FREE_GHOST, IkSolution, ghost_cylinders, goal_solutions, solution_ghosts};
 
 /// Joint distance under which a listed solution is the goal configuration (a joint goal is
 /// typed or jogged, so it matches its recomputed solution only to rounding).
@@ -106,17 +105,14 @@ impl IkPanel {
         } else {
             highlighted.into_iter().collect()
         };
-        let mut scratch = Scratch::default();
         let mut nearest: Option<(usize, f32)> = None;
         for k in drawn {
             let Some(solution) = self.solutions.get(k) else {
                 continue;
             };
-            for c in model.world.pose_cylinders(&solution.q, &mut scratch) {
-                let point =
-                    |p: nalgebra::Point3<f64>| Vec3::new(p.x as f32, p.y as f32, p.z as f32);
-                let (a, b) = (point(c.base), point(c.base + c.axis * c.length));
-                if let Some(t) = ray_capsule(ray.0, ray.1, a, b, c.radius as f32)
+            // The cylinders exactly as the ghost is drawn.
+            for c in ghost_cylinders(&model.world, &[(&solution.q, FREE_GHOST)]) {
+                if let Some(t) = ray_capsule(ray.0, ray.1, c.p0, c.p1, c.radius)
                     && nearest.is_none_or(|(_, best)| t < best)
                 {
                     nearest = Some((k, t));
