@@ -30,7 +30,9 @@ fn bench_panel_runs_the_chosen_planners_and_shows_what_they_measure() {
     // A running bench repaints on every query: step, not run to a rest.
     h.step();
     // The results' table appears when the run has ended.
-    step_until(&mut h, "bench", |h| h.query_by_label("median path").is_some());
+    step_until(&mut h, "bench", |h| {
+        h.query_by_label("median path").is_some()
+    });
     h.run();
     // The same queries through the library: seeds 1..=3, search then shortening.
     let (world, goal) = (
