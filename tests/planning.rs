@@ -292,7 +292,10 @@ fn the_event_log_replays_every_iteration() {
                         event.obstacle == u32::MAX
                             || (event.obstacle as usize) < scene.obstacles.len()
                     );
-                    assert!(log.blocked_target(k).is_some());
+                    let blocked = log
+                        .blocked(k)
+                        .expect("a blocked iteration keeps its target");
+                    assert!((0.0..=1.0).contains(&blocked.hit), "hit at {}", blocked.hit);
                 }
                 Outcome::Added | Outcome::Reached => {
                     assert!((event.near as usize) < snapshot.node_count)

@@ -3,7 +3,7 @@
 
 use image::{Rgba, RgbaImage};
 
-use crate::render::{Rgba as Colour, colormap, palette};
+use crate::render::{Rgba as Colour, palette, tree_colour};
 use crate::view::{CSpaceSlice, SliceOverlay, UnitPoint};
 
 /// The smallest side the picture is drawn at, pixels: a small slice is scaled up by whole
@@ -38,7 +38,7 @@ pub fn picture(slice: &CSpaceSlice, overlay: Option<&SliceOverlay>) -> RgbaImage
             side: f64::from(side),
         };
         for edge in &overlay.tree {
-            let colour = rgba(colormap(0.15 + 0.85 * edge.age));
+            let colour = rgba(tree_colour(edge.age));
             canvas.line(edge.from, edge.to, colour, 1);
         }
         for pair in overlay.path.windows(2) {

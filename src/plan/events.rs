@@ -52,8 +52,12 @@ pub(super) enum Refusal {
     Degenerate,
     /// The edge could be neither proven free nor shown to collide.
     Unproven,
-    /// The edge hits something: a ball, the floor or the arm itself.
-    Blocked(Contact),
+    /// The edge hits something (a ball, the floor or the arm itself) at edge parameter `s`,
+    /// the colliding configuration the proof found (not necessarily the first along it).
+    Blocked {
+        contact: Contact,
+        s: f64,
+    },
 }
 
 impl Refusal {
@@ -61,7 +65,10 @@ impl Refusal {
     pub(super) fn of(verdict: &EdgeVerdict) -> Option<Refusal> {
         match verdict {
             EdgeVerdict::Free => None,
-            EdgeVerdict::Collides { contact, .. } => Some(Refusal::Blocked(*contact)),
+            EdgeVerdict::Collides { s, contact } => Some(Refusal::Blocked {
+                contact: *contact,
+                s: *s,
+            }),
             EdgeVerdict::Unproven { .. } => Some(Refusal::Unproven),
         }
     }
@@ -89,8 +96,18 @@ pub struct EventLog {
     /// Which tree each node belongs to.
     pub node_tree: Vec<u8>,
     pub rewires: Vec<Rewire>,
-    /// The configuration a blocked extension tried to reach, by iteration.
-    pub blocked_targets: Vec<(u32, Vec<f32>)>,
+    /// The blocked extensions, by iteration.
+    pub blocked: Vec<BlockedExtension>,
+}
+
+/// An extension that hit something, from the iteration's `near` node toward `target`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockedExtension {
+    pub iteration: u32,
+    /// The configuration it tried to reach.
+    pub target: Vec<f32>,
+    /// Edge parameter of the colliding configuration the proof found: near + hit (target − near).
+    pub hit: f32,
 }
 
 /// The trees as they stood after some iteration.
@@ -125,13 +142,13 @@ impl EventLog {
         &self.samples[iteration * self.dof..(iteration + 1) * self.dof]
     }
 
-    /// The configuration a blocked extension at `iteration` tried to reach.
-    pub fn blocked_target(&self, iteration: usize) -> Option<&[f32]> {
+    /// The extension of `iteration` if it was blocked.
+    pub fn blocked(&self, iteration: usize) -> Option<&BlockedExtension> {
         let key = iteration as u32;
-        self.blocked_targets
-            .binary_search_by_key(&key, |(i, _)| *i)
+        self.blocked
+            .binary_search_by_key(&key, |b| b.iteration)
             .ok()
-            .map(|at| self.blocked_targets[at].1.as_slice())
+            .map(|at| &self.blocked[at])
     }
 
     pub(super) fn add_node(&mut self, q: &[f64], parent: u32, tree: u8) -> u32 {
@@ -175,10 +192,12 @@ impl EventLog {
             Refusal::OutOfLimits => (Outcome::OutOfLimits, None),
             Refusal::Degenerate => (Outcome::Degenerate, None),
             Refusal::Unproven => (Outcome::Unproven, None),
-            Refusal::Blocked(contact) => {
-                let iteration = self.events.len() as u32;
-                self.blocked_targets
-                    .push((iteration, target.iter().map(|&v| v as f32).collect()));
+            Refusal::Blocked { contact, s } => {
+                self.blocked.push(BlockedExtension {
+                    iteration: self.events.len() as u32,
+                    target: target.iter().map(|&v| v as f32).collect(),
+                    hit: s as f32,
+                });
                 (Outcome::Blocked, Some(contact))
             }
         };
@@ -219,9 +238,9 @@ impl EventLog {
             + self.samples.len() * size_of::<f32>()
             + self.rewires.len() * size_of::<Rewire>()
             + self
-                .blocked_targets
+                .blocked
                 .iter()
-                .map(|(_, q)| size_of::<u32>() + q.len() * size_of::<f32>())
+                .map(|b| 2 * size_of::<u32>() + b.target.len() * size_of::<f32>())
                 .sum::<usize>();
         bytes as f64 / self.events.len() as f64
     }
@@ -276,7 +295,10 @@ mod tests {
             1,
             root,
             &[0.5, 0.25],
-            Refusal::Blocked(Contact::Obstacle(pair)),
+            Refusal::Blocked {
+                contact: Contact::Obstacle(pair),
+                s: 0.75,
+            },
         );
         let a = log.add_node(&[0.1, 0.0], root, 0);
         log.record_added(&[0.2, 0.0], 0, root, false);
@@ -304,9 +326,13 @@ mod tests {
             counters(&log.events[3]),
             (3, 1, Outcome::Degenerate, u32::MAX)
         );
-        // Only the blocked iteration keeps its target.
-        assert_eq!(log.blocked_target(0), Some(&[0.5_f32, 0.25][..]));
-        assert_eq!(log.blocked_target(3), None);
+        // Only the blocked iteration keeps its target and where it hit.
+        let blocked = log.blocked(0).expect("iteration 0 was blocked");
+        assert_eq!(
+            (blocked.target.as_slice(), blocked.hit),
+            (&[0.5_f32, 0.25][..], 0.75)
+        );
+        assert_eq!(log.blocked(3), None);
         assert_eq!(log.sample(2), &[0.2_f32, 0.2]);
         assert_eq!(log.snapshot(1).parents, vec![NO_NODE, root]);
         assert_eq!(log.snapshot(2).parents, vec![NO_NODE, root, a]);
@@ -321,7 +347,10 @@ mod tests {
         };
         let contact = Contact::Obstacle(pair);
         let collides = EdgeVerdict::Collides { s: 0.5, contact };
-        assert_eq!(Refusal::of(&collides), Some(Refusal::Blocked(contact)));
+        assert_eq!(
+            Refusal::of(&collides),
+            Some(Refusal::Blocked { contact, s: 0.5 })
+        );
         let unproven = EdgeVerdict::Unproven { s: 0.5 };
         assert_eq!(Refusal::of(&unproven), Some(Refusal::Unproven));
         assert_eq!(Refusal::of(&EdgeVerdict::Free), None);

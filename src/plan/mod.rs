@@ -11,7 +11,7 @@ mod shortcut;
 mod star;
 
 pub use config::{Algorithm, GOAL_TOLERANCE_FACTORS, MAX_ITERATIONS, PlannerConfig};
-pub use events::{Event, EventLog, NO_NODE, Outcome, Rewire, TreeSnapshot};
+pub use events::{BlockedExtension, Event, EventLog, NO_NODE, Outcome, Rewire, TreeSnapshot};
 pub use goal::{GoalError, GoalSpec, resolve_goal};
 pub use nearest::NearestIndex;
 pub use search::{

@@ -146,25 +146,26 @@ impl StarTree {
     }
 
     /// The cheapest candidate with a proven-free edge to `q_new`, and the cost through it;
-    /// otherwise what refused the first (cheapest) one.
+    /// otherwise what refused the edge from `near` (the node the log names as extended, so a
+    /// blocked edge's parameter is along near → q_new).
     fn choose_parent(
         &self,
         prover: &mut Prover,
         log: &EventLog,
         candidates: &[Candidate],
+        near: u32,
         q_new: &[f64],
     ) -> Result<(u32, f64), Refusal> {
-        let mut first_refusal = None;
+        let mut near_refusal = None;
         for candidate in candidates {
             let report = prover.edge(log.node(candidate.node as usize), q_new);
             match Refusal::of(&report.verdict) {
                 None => return Ok((candidate.node, candidate.cost)),
-                Some(refusal) => {
-                    first_refusal.get_or_insert(refusal);
-                }
+                Some(refusal) if candidate.node == near => near_refusal = Some(refusal),
+                Some(_) => {}
             }
         }
-        Err(first_refusal.expect("at least the nearest node was tried"))
+        Err(near_refusal.expect("the nearest node is a candidate"))
     }
 
     /// Moves under `new` every candidate that becomes cheaper through it, with a proven-free
@@ -339,7 +340,7 @@ pub fn rrt_star(
         }
         let candidates = tree.candidates(&run.log, near, &q_new, config.range);
         let (parent, new_cost) =
-            match tree.choose_parent(&mut run.prover, &run.log, &candidates, &q_new) {
+            match tree.choose_parent(&mut run.prover, &run.log, &candidates, near, &q_new) {
                 Ok(chosen) => chosen,
                 Err(refusal) => {
                     run.log.record_refused(&sample, 0, near, &q_new, refusal);

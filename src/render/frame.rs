@@ -202,7 +202,7 @@ pub fn faded_alpha(age: u32, span: u32) -> f32 {
 }
 
 /// One segment per non-root node, from its parent to it, coloured by the node's iteration
-/// through [`colormap`] (earliest dark violet, latest yellow) so growth reads at a glance;
+/// through [`tree_colour`] (earliest dark violet, latest yellow) so growth reads at a glance;
 /// with `fade_at` (the current iteration) older edges are also more transparent
 /// ([`faded_alpha`]).
 ///
@@ -232,8 +232,7 @@ fn extend_tree_segments(
         .iter()
         .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
     // 256 steps are indistinguishable on screen and keep the per-edge work to a lookup.
-    // The darkest end of the map is skipped: it vanishes against the dark background.
-    let lut: [Rgba; 256] = std::array::from_fn(|i| colormap(0.15 + 0.85 * i as f32 / 255.0));
+    let lut: [Rgba; 256] = std::array::from_fn(|i| tree_colour(i as f32 / 255.0));
     let scale = if hi > lo {
         255.0 / (hi - lo) as f32
     } else {
@@ -251,6 +250,13 @@ fn extend_tree_segments(
             out.push(LineSegment::new(positions[p], b, color));
         }
     }
+}
+
+/// The colour of a tree edge `age` of the way from the search's first iteration (0) to its
+/// last (1), wherever a tree is drawn: [`colormap`] without its darkest end, which vanishes
+/// against the dark background.
+pub fn tree_colour(age: f32) -> Rgba {
+    colormap(0.15 + 0.85 * age.clamp(0.0, 1.0))
 }
 
 /// Viridis (perceptually uniform, luminance increasing with `t`) as an sRGB colour;

@@ -30,7 +30,7 @@ pub use blit::BlitPipeline;
 pub use camera::OrbitCamera;
 pub use frame::{
     AxesInstance, CylinderInstance, Frame, Grid, LineSegment, Marker, Rgba, SphereInstance,
-    colormap, palette, tree_segments,
+    palette, tree_colour, tree_segments,
 };
 pub use headless::{Headless, render_png};
 pub use image_diff::{DiffReport, ImageSizeMismatch, diff_images};

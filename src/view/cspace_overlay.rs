@@ -25,7 +25,8 @@ pub struct SliceMarks {
     pub near: UnitPoint,
     /// The new node, or where a blocked extension was headed.
     pub reached: Option<UnitPoint>,
-    pub blocked: bool,
+    /// Where a blocked extension hit (the colliding configuration its proof found).
+    pub hit: Option<UnitPoint>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -75,16 +76,16 @@ impl SliceOverlay {
                 })
                 .collect();
             overlay.marks = step.marks().map(|marks| {
-                let (reached, blocked) = match &marks.extension {
-                    Extension::Added(node) => (Some(unit(step.log.node(*node))), false),
-                    Extension::Blocked { target, .. } => (Some(unit(target)), true),
-                    Extension::Other => (None, false),
+                let (reached, hit) = match &marks.extension {
+                    Extension::Added(node) => (Some(unit(step.log.node(*node))), None),
+                    Extension::Blocked { target, hit, .. } => (Some(unit(target)), Some(unit(hit))),
+                    Extension::Other => (None, None),
                 };
                 SliceMarks {
                     sample: unit(&marks.sample),
                     near: unit(step.log.node(marks.near)),
                     reached,
-                    blocked,
+                    hit,
                 }
             });
         }

@@ -38,7 +38,7 @@ const PATH_SAMPLES_PER_EDGE: usize = 12;
 const MARK_PX: f32 = 9.0;
 
 /// Builds the frame for `view`. A marked tree step poses the arm where the iteration's
-/// extension went (the new node, or a blocked extension's target) instead of at `view.q`.
+/// extension went (the new node, or where a blocked extension hit) instead of at `view.q`.
 pub fn build_frame(view: &SceneView) -> Frame {
     let mut frame = Frame::new(view.camera);
     let robot = view.world.robot();
@@ -51,8 +51,8 @@ pub fn build_frame(view: &SceneView) -> Frame {
             draw_marks(&mut frame, robot, step, marks);
             match &marks.extension {
                 Extension::Added(node) => arm_q = step.log.node(*node),
-                Extension::Blocked { target, cylinder } => {
-                    arm_q = target;
+                Extension::Blocked { hit, cylinder, .. } => {
+                    arm_q = hit;
                     blocked_cylinder = Some(*cylinder);
                 }
                 Extension::Other => {}

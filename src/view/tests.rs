@@ -147,10 +147,35 @@ fn a_marked_step_poses_the_arm_at_its_extension() {
     assert!((tool_axes(&frame) - at_node).length() < 1e-5);
 
     let blocked = (0..log.iterations())
-        .find(|&k| log.blocked_target(k).is_some())
+        .find(|&k| log.blocked(k).is_some())
         .expect("the seed search was blocked at least once");
+    let Some(Marks {
+        extension: Extension::Blocked { target, hit, .. },
+        near,
+        ..
+    }) = timeline
+        .show(Moment::Tree(blocked), &scene.start)
+        .tree
+        .unwrap()
+        .marks()
+    else {
+        panic!("iteration {blocked} was blocked");
+    };
+    // The arm stands where the extension hit: on the edge from the nearest node to the
+    // target, and in collision there.
+    let s = f64::from(log.blocked(blocked).unwrap().hit);
+    assert!(s > 0.0 && s <= 1.0, "hit at {s}");
+    for ((h, a), b) in hit.iter().zip(log.node(near)).zip(&target) {
+        assert!((h - (a + s * (b - a))).abs() < 1e-12);
+    }
+    assert!(
+        world.check(&hit).collides(),
+        "the hit configuration collides"
+    );
     let frame = frame_at(blocked);
     assert_eq!(frame.markers.len(), 2, "sample and nearest");
+    let at_hit = tool_point(&scene.robot, &hit);
+    assert!((tool_axes(&frame) - at_hit).length() < 1e-5);
     let red = frame
         .cylinders
         .iter()
@@ -233,6 +258,25 @@ fn the_overlay_projects_every_tree_edge_the_path_and_the_trajectory() {
     assert!(
         overlay.trajectory.is_empty(),
         "the trail belongs to the trajectory moments"
+    );
+    let blocked = (0..log.iterations())
+        .find(|&k| log.blocked(k).is_some())
+        .expect("the seed search was blocked at least once");
+    let shown = timeline.show(Moment::Tree(blocked), &scene.start);
+    let Some(Extension::Blocked { target, hit, .. }) = shown
+        .tree
+        .and_then(|step| step.marks())
+        .map(|m| m.extension)
+    else {
+        panic!("iteration {blocked} was blocked");
+    };
+    let marks = SliceOverlay::new(&plane, &timeline, &shown, &scene.start, None)
+        .marks
+        .expect("a tree moment marks its iteration");
+    assert_eq!(
+        (marks.reached, marks.hit),
+        (Some(plane.unit(&target)), Some(plane.unit(&hit))),
+        "a blocked extension is drawn up to where it hit"
     );
     let playing = timeline.show(Moment::Trajectory(0.5), &scene.start);
     let overlay = SliceOverlay::new(&plane, &timeline, &playing, &scene.start, None);

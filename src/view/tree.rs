@@ -85,8 +85,13 @@ pub struct Marks {
 pub enum Extension {
     /// It added node `.0`: the arm is drawn there.
     Added(usize),
-    /// `cylinder` hit an obstacle on the way to `target`: the arm is drawn at the target.
-    Blocked { target: Vec<f64>, cylinder: usize },
+    /// `cylinder` hit something on the way to `target`, at `hit` (the colliding configuration
+    /// the proof found): the arm is drawn there.
+    Blocked {
+        target: Vec<f64>,
+        hit: Vec<f64>,
+        cylinder: usize,
+    },
     /// Nothing to draw (unprovable, out of limits, too close, or no target recorded).
     Other,
 }
@@ -114,11 +119,21 @@ impl TreeStep<'_> {
         let event = self.log.events[self.iteration];
         let extension = match event.outcome {
             Outcome::Added | Outcome::Reached => Extension::Added(event.nodes_after as usize - 1),
-            Outcome::Blocked => match self.log.blocked_target(self.iteration) {
-                Some(target) => Extension::Blocked {
-                    target: widen(target),
-                    cylinder: event.cylinder as usize,
-                },
+            Outcome::Blocked => match self.log.blocked(self.iteration) {
+                Some(blocked) => {
+                    let target = widen(&blocked.target);
+                    let near = self.log.node(event.near as usize);
+                    let s = f64::from(blocked.hit);
+                    Extension::Blocked {
+                        hit: near
+                            .iter()
+                            .zip(&target)
+                            .map(|(a, b)| a + s * (b - a))
+                            .collect(),
+                        target,
+                        cylinder: event.cylinder as usize,
+                    }
+                }
                 None => Extension::Other,
             },
             _ => Extension::Other,

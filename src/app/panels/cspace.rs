@@ -13,7 +13,7 @@ use super::replay::rgba;
 use crate::app::replay::{Mode, Replay};
 use crate::app::state::Model;
 use crate::collision::CollisionWorld;
-use crate::render::{colormap, palette};
+use crate::render::{palette, tree_colour};
 use crate::view::{CSpaceSlice, SliceOverlay, SlicePlane, UnitPoint, most_moved_joints};
 
 /// Cells per side the panel offers; the first is the default.
@@ -265,7 +265,7 @@ fn draw_overlay(painter: &egui::Painter, rect: Rect, overlay: &SliceOverlay) {
         )
     };
     for edge in &overlay.tree {
-        let colour = rgba(colormap(0.15 + 0.85 * edge.age));
+        let colour = rgba(tree_colour(edge.age));
         painter.line_segment([at(edge.from), at(edge.to)], Stroke::new(1.0, colour));
     }
     let polyline = |points: &[UnitPoint], width: f32, colour| {
@@ -275,13 +275,25 @@ fn draw_overlay(painter: &egui::Painter, rect: Rect, overlay: &SliceOverlay) {
     polyline(&overlay.path, 2.5, rgba(palette::PATH));
     polyline(&overlay.trajectory, 1.5, rgba(palette::START));
     if let Some(marks) = &overlay.marks {
-        if let Some(reached) = marks.reached {
-            let colour = if marks.blocked {
-                rgba(palette::COLLISION)
-            } else {
-                rgba(palette::PATH)
-            };
-            painter.line_segment([at(marks.near), at(reached)], Stroke::new(2.0, colour));
+        match (marks.reached, marks.hit) {
+            // A blocked extension: solid up to where it hit, a cross there, faint beyond.
+            (Some(reached), Some(hit)) => {
+                let red = rgba(palette::COLLISION);
+                painter.line_segment([at(marks.near), at(hit)], Stroke::new(2.0, red));
+                painter.line_segment(
+                    [at(hit), at(reached)],
+                    Stroke::new(1.0, red.gamma_multiply(0.4)),
+                );
+                let (centre, arm) = (at(hit), 4.0);
+                for d in [vec2(arm, arm), vec2(arm, -arm)] {
+                    painter.line_segment([centre - d, centre + d], Stroke::new(2.0, red));
+                }
+            }
+            (Some(reached), None) => {
+                let stroke = Stroke::new(2.0, rgba(palette::PATH));
+                painter.line_segment([at(marks.near), at(reached)], stroke);
+            }
+            _ => {}
         }
         painter.circle_filled(at(marks.sample), 3.5, rgba(palette::ACCENT));
         painter.circle_filled(at(marks.near), 3.5, rgba(palette::START));

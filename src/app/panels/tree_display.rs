@@ -1,8 +1,9 @@
 //! How much of the search tree the 3D view draws: a big tree hides the arm and the balls.
 
-use egui::{Color32, Rect, Sense, Ui, vec2};
+use egui::{Rect, Sense, Ui, vec2};
 
-use crate::render::colormap;
+use super::replay::rgba;
+use crate::render::tree_colour;
 use crate::view::{TreeDisplay, TreeEdges};
 
 /// The edge budget of the decimated tree.
@@ -34,13 +35,11 @@ fn legend(ui: &mut Ui, iterations: Option<usize>) {
     const STEPS: usize = 64;
     let painter = ui.painter_at(rect);
     for k in 0..STEPS {
-        // The same part of the map as the edges (its darkest end skipped).
-        let c = colormap(0.15 + 0.85 * k as f32 / (STEPS - 1) as f32);
-        let [r, g, b] = [c[0], c[1], c[2]].map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8);
+        let colour = rgba(tree_colour(k as f32 / (STEPS - 1) as f32));
         let x0 = rect.left() + rect.width() * k as f32 / STEPS as f32;
         let x1 = rect.left() + rect.width() * (k + 1) as f32 / STEPS as f32;
         let cell = Rect::from_x_y_ranges(x0..=x1 + 0.5, rect.y_range());
-        painter.rect_filled(cell, 0.0, Color32::from_rgb(r, g, b));
+        painter.rect_filled(cell, 0.0, colour);
     }
     let last = iterations.map_or("last".to_string(), |n| n.saturating_sub(1).to_string());
     ui.horizontal(|ui| {
