@@ -51,11 +51,17 @@ fn fk_matches_an_independent_formulation_in_both_conventions() {
             l.offset = rng.random_range(-0.5..0.5);
         }
         robot.base = armviz::robot::pose_from_rpy([0.1, -0.2, 0.3], [0.2, -0.1, 0.7]);
+        let twists = robot.twist_sin_cos();
+        let mut with_twists = vec![Pose::identity(); robot.dof()];
         for _ in 0..300 {
             let q = random_q(&mut rng, &robot);
-            for (got, want) in robot.fk(&q).iter().zip(reference_fk(&robot, &q)) {
+            let frames = robot.fk(&q);
+            for (got, want) in frames.iter().zip(reference_fk(&robot, &q)) {
                 assert!((got.to_homogeneous() - want).norm() < 1e-12);
             }
+            // The collision checks' FK, with the twists' sines computed once, is the same.
+            robot.fk_into_with_twists(&twists, &q, &mut with_twists);
+            assert_eq!(with_twists, frames);
         }
     }
 }

@@ -66,6 +66,8 @@ impl Scratch {
 #[derive(Debug, Clone)]
 pub struct CollisionWorld {
     robot: Robot,
+    /// The robot's [`Robot::twist_sin_cos`], for every check's FK.
+    twists: Vec<(f64, f64)>,
     slots: Vec<CylinderSlot>,
     obstacles: Vec<Obstacle>,
     /// Indices into `obstacles` that are checked (the touched target is left out).
@@ -100,6 +102,7 @@ impl CollisionWorld {
             .collect();
         let motion_radius = slots.iter().map(|s| motion_radii(&robot, s)).collect();
         Self {
+            twists: robot.twist_sin_cos(),
             robot,
             slots,
             obstacles,
@@ -198,7 +201,8 @@ impl CollisionWorld {
     /// Poses every cylinder at `q` into `scratch`.
     pub fn pose_cylinders<'s>(&self, q: &[f64], scratch: &'s mut Scratch) -> &'s [PosedCylinder] {
         scratch.frames.resize(self.robot.dof(), Pose::identity());
-        self.robot.fk_into(q, &mut scratch.frames);
+        self.robot
+            .fk_into_with_twists(&self.twists, q, &mut scratch.frames);
         scratch.cylinders.clear();
         for slot in &self.slots {
             let frame = self.robot.frame_pose(&scratch.frames, slot.frame);

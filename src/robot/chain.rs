@@ -89,7 +89,16 @@ pub fn pose_from_rpy(translation: [f64; 3], rpy: [f64; 3]) -> Pose {
 
 /// The one link transform `T(i-1,i)` at joint angle `theta` (offset already added).
 pub fn link_transform(convention: Convention, link: &Link, theta: f64) -> Pose {
-    let (sa, ca) = link.alpha.sin_cos();
+    link_transform_with_twist(convention, link, link.alpha.sin_cos(), theta)
+}
+
+/// [`link_transform`] with `(sin α, cos α)` of the link's twist given.
+fn link_transform_with_twist(
+    convention: Convention,
+    link: &Link,
+    (sa, ca): (f64, f64),
+    theta: f64,
+) -> Pose {
     let (st, ct) = theta.sin_cos();
     let (rotation, translation) = match convention {
         Convention::Modified => (
@@ -120,10 +129,34 @@ impl Robot {
 
     /// World poses T_w_1 .. T_w_n of the link frames, written into `frames` (length n).
     pub fn fk_into(&self, q: &[f64], frames: &mut [Pose]) {
+        self.chain_into(q, frames, |_, link| link.alpha.sin_cos());
+    }
+
+    /// `(sin α, cos α)` of every link's twist, for [`Self::fk_into_with_twists`]: they only
+    /// change with the link table, and were half the sines and cosines of every FK.
+    pub fn twist_sin_cos(&self) -> Vec<(f64, f64)> {
+        self.links.iter().map(|l| l.alpha.sin_cos()).collect()
+    }
+
+    /// [`Self::fk_into`] with the twists' sines and cosines from [`Self::twist_sin_cos`] of
+    /// this link table: the same frames, bit for bit.
+    pub fn fk_into_with_twists(&self, twists: &[(f64, f64)], q: &[f64], frames: &mut [Pose]) {
+        debug_assert_eq!(twists.len(), self.links.len());
+        self.chain_into(q, frames, |i, _| twists[i]);
+    }
+
+    fn chain_into(
+        &self,
+        q: &[f64],
+        frames: &mut [Pose],
+        twist: impl Fn(usize, &Link) -> (f64, f64),
+    ) {
         debug_assert_eq!(q.len(), self.links.len());
         let mut current = self.base;
-        for ((link, &qi), out) in self.links.iter().zip(q).zip(frames.iter_mut()) {
-            current *= link_transform(self.convention, link, qi + link.offset);
+        for (i, ((link, &qi), out)) in self.links.iter().zip(q).zip(frames.iter_mut()).enumerate() {
+            let transform =
+                link_transform_with_twist(self.convention, link, twist(i, link), qi + link.offset);
+            current *= transform;
             *out = current;
         }
     }
