@@ -1,12 +1,13 @@
 //! Nearest neighbours (kd-tree against a linear scan by tree size), proven edges, the
 //! planners on the seed scene (the physical world, and a proven edge also balls-only), and
-//! the whole live replan of the seed scene: search, shortening, smoothing and its proof.
+//! the whole live replan of the seed scene: search, shortening, smoothing and its proof;
+//! RRT-Connect on every shipped scene.
 
 use std::hint::black_box;
 
 use armviz::collision::{EdgeScratch, WorldOptions};
-use armviz::plan::{Algorithm, NearestIndex, search};
-use armviz::scene::builtin_scene;
+use armviz::plan::{Algorithm, NearestIndex, PlannerConfig, search};
+use armviz::scene::{BUILTIN_SCENES, builtin_scene};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -67,6 +68,34 @@ fn bench(c: &mut Criterion) {
         group.bench_function(algorithm.name(), |bench| {
             bench.iter(|| search(&world, &scene.start, &goal, black_box(&config)))
         });
+    }
+    group.finish();
+
+    // RRT-Connect over seeds 1-10 on every shipped scene, whole model and balls only: what
+    // `armviz bench` times, with criterion's repetitions.
+    let mut group = c.benchmark_group("rrt_connect_seeds_1_10");
+    group.sample_size(10);
+    for &(name, _) in BUILTIN_SCENES {
+        let mut scene = builtin_scene(name).unwrap();
+        let goal = scene.goal_configuration().unwrap();
+        for (model, options) in [("world", scene.world), ("balls", WorldOptions::BALLS_ONLY)] {
+            scene.world = options;
+            let world = scene.collision_world();
+            let configs: Vec<PlannerConfig> = (1..=10)
+                .map(|seed| PlannerConfig {
+                    algorithm: Algorithm::RrtConnect,
+                    seed,
+                    ..scene.planner.clone()
+                })
+                .collect();
+            group.bench_function(format!("{name}/{model}"), |bench| {
+                bench.iter(|| {
+                    for config in &configs {
+                        black_box(search(&world, &scene.start, &goal, config));
+                    }
+                })
+            });
+        }
     }
     group.finish();
 

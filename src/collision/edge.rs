@@ -17,12 +17,6 @@
 //! per-cylinder bounds uses w_a + w_b, which holds for any two moving solids. The free radius
 //! is the smallest m / w over cylinders and pairs.
 //!
-//! Broad phase: once the start of the span is checked, an obstacle or self pair whose bounding
-//! spheres stay farther apart than the clearance plus the largest radius any check could ask
-//! for, however far the cylinders move over the span, is dropped for the rest of the span. Each
-//! check would have skipped it by its own sphere test; the verdicts and check counts are the
-//! same, each check measures fewer.
-//!
 //! Intervals that are not covered are split at their midpoint, breadth first, so a collision
 //! in the middle of an edge is found after few checks. `Free` is only returned
 //! when every s in [0, 1] is covered; floating-point rounding of the margins is the only
@@ -34,7 +28,6 @@ use nalgebra::Point3;
 
 use super::contact::{Contact, SelfDistance};
 use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds, cylinder_cylinder_distance};
-use super::margins::Nearby;
 use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, Scratch};
 
@@ -43,9 +36,6 @@ use super::world::{CollisionWorld, Scratch};
 const MIN_INTERVAL: f64 = 1e-9;
 /// Upper bound on configuration checks per edge, so a grazing contact cannot stall a query.
 const MAX_CHECKS: u32 = 1 << 16;
-/// Metres the broad phase keeps beyond what the checks need, so that rounding in its bound
-/// can never drop what a check's own sphere test would keep.
-const BROAD_PHASE_SLACK: f64 = 1e-9;
 
 /// What proving an edge found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,11 +73,6 @@ pub struct EdgeScratch {
     margins: Vec<f64>,
     /// Each posed cylinder's bounding sphere, once per configuration for all its pairs.
     spheres: Vec<(Point3<f64>, f64)>,
-    /// The broad phase of the span being proven (once `pruned`): the obstacles per cylinder
-    /// and the self pairs (indices into the world's checked pairs) that can matter.
-    nearby: Nearby,
-    near_pairs: Vec<usize>,
-    pruned: bool,
     weights: Vec<f64>,
     pair_weights: Vec<f64>,
     /// Per-joint bound on |dq_j| per unit of the parameter.
@@ -185,9 +170,6 @@ impl CollisionWorld {
         };
         // A radius counts only up to the length of the intervals it ends (see `free_radius`).
         let whole = (span[1] - span[0]).abs();
-        scratch.pruned = false;
-        scratch.near_pairs.clear();
-        scratch.near_pairs.extend(0..self.pairs().len());
         let verdict = 'search: {
             let r0 = match radius_at(span[0], whole, scratch) {
                 Ok(r) => r,
@@ -198,7 +180,6 @@ impl CollisionWorld {
                     };
                 }
             };
-            self.broad_phase(whole, scratch);
             let r1 = match radius_at(span[1], whole, scratch) {
                 Ok(r) => r,
                 Err(contact) => {
@@ -234,35 +215,6 @@ impl CollisionWorld {
         }
     }
 
-    /// The broad phase over a span of parameter length `whole`, from the cylinders as the
-    /// span's first check posed them (module comment). Cylinder k moves at most w_k `whole`
-    /// over the span and a check asks at most up to `clearance + need w_k` with
-    /// `need <= whole`, so a ball whose sphere gap exceeds that by the motion is never nearer
-    /// than a check would measure; a pair likewise with its relative-motion bound w_ab.
-    fn broad_phase(&self, whole: f64, scratch: &mut EdgeScratch) {
-        let clearance = self.clearance();
-        let cylinders = scratch.check.posed();
-        let weights = &scratch.weights;
-        scratch.nearby.fill(self, cylinders.len(), |k, obstacle| {
-            let (centre, reach) = cylinders[k].bounding_sphere();
-            let (c, r) = obstacle.bounding_sphere();
-            let keep = reach + r + clearance + 2.0 * weights[k] * whole + BROAD_PHASE_SLACK;
-            (c - centre).norm_squared() < keep * keep
-        });
-        let pairs = self.pairs();
-        let pair_weights = &scratch.pair_weights;
-        scratch.near_pairs.retain(|&p| {
-            let [a, b] = pairs[p].cylinders;
-            let ((ca, ra), (cb, rb)) = (
-                cylinders[a].bounding_sphere(),
-                cylinders[b].bounding_sphere(),
-            );
-            let keep = ra + rb + clearance + 2.0 * pair_weights[p] * whole + BROAD_PHASE_SLACK;
-            (ca - cb).norm_squared() < keep * keep
-        });
-        scratch.pruned = true;
-    }
-
     /// Free radius, in curve parameter, around the configuration in `scratch.q`, up to
     /// `need`; the contact (with its true distance) when it is closer than the clearance.
     ///
@@ -280,12 +232,9 @@ impl CollisionWorld {
         let clearance = self.clearance();
         let cylinders = self.pose_cylinders(&scratch.q, &mut scratch.check);
         let weights = &scratch.weights;
-        let worst = self.static_margins(
-            cylinders,
-            &mut scratch.margins,
-            |k| clearance + need * weights[k],
-            scratch.pruned.then_some(&scratch.nearby),
-        );
+        let worst = self.static_margins(cylinders, &mut scratch.margins, |k| {
+            clearance + need * weights[k]
+        });
         if let Some(contact) = worst.filter(|w| self.margin(w) < 0.0) {
             return Err(contact);
         }
@@ -299,8 +248,7 @@ impl CollisionWorld {
         scratch
             .spheres
             .extend(cylinders.iter().map(PosedCylinder::bounding_sphere));
-        for &p in &scratch.near_pairs {
-            let (pair, w) = (&self.pairs()[p], scratch.pair_weights[p]);
+        for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {
             let [a, b] = pair.cylinders;
             let (ca, cb) = (&cylinders[a], &cylinders[b]);
             // Past this distance the pair neither collides nor shortens the radius.

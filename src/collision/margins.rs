@@ -9,7 +9,7 @@ use super::distance::{
     capsule_lower_bound, cylinder_cylinder_distance, cylinder_floor_height,
     cylinder_obstacle_distance, cylinders_at_least,
 };
-use super::shapes::{Obstacle, PosedCylinder};
+use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, Scratch};
 
 impl CollisionWorld {
@@ -23,7 +23,7 @@ impl CollisionWorld {
         margins: &mut [f64],
     ) -> Option<Contact> {
         let cylinders = self.pose_cylinders(q, scratch);
-        let worst = self.static_margins(cylinders, margins, |_| f64::INFINITY, None);
+        let worst = self.static_margins(cylinders, margins, |_| f64::INFINITY);
         let Some(closest_pair) = self.closest_pair(cylinders) else {
             return worst;
         };
@@ -73,14 +73,11 @@ impl CollisionWorld {
     /// measured: its margin is then `enough(k) - clearance` unless the floor is nearer, a
     /// lower bound that says what its user needs. Every contact closer than the clearance is
     /// still found exactly, so the worst contact is the same whenever one collides.
-    /// `nearby`, where given, lists per cylinder the only obstacles that can come nearer than
-    /// `enough(k)`; otherwise every active obstacle is measured.
     pub(super) fn static_margins(
         &self,
         cylinders: &[PosedCylinder],
         margins: &mut [f64],
         enough: impl Fn(usize) -> f64,
-        nearby: Option<&Nearby>,
     ) -> Option<Contact> {
         let clearance = self.clearance();
         let floor = self.options().floor;
@@ -92,9 +89,8 @@ impl CollisionWorld {
             .enumerate()
         {
             let limit = enough(k);
-            let candidates = nearby.map_or(self.active_indices(), |n| n.of(k));
             let mut contact = self
-                .nearest_obstacle(k, cylinder, limit, candidates)
+                .nearest_obstacle(k, cylinder, limit)
                 .map(Contact::Obstacle);
             let mut least = contact.map_or(limit - clearance, |c| c.distance() - clearance);
             if let Some(z) = floor
@@ -119,20 +115,18 @@ impl CollisionWorld {
         worst.map(|(c, _)| c)
     }
 
-    /// The exact nearest of the `candidates` (obstacle indices) to cylinder `k` nearer than
-    /// `limit`. Obstacles whose bounding spheres are already farther than the best so far (or
-    /// the limit) are skipped without the exact distance.
+    /// The exact nearest active obstacle of cylinder `k` nearer than `limit`. Obstacles whose
+    /// bounding spheres are already farther than the best so far (or the limit) are skipped
+    /// without the exact distance.
     fn nearest_obstacle(
         &self,
         k: usize,
         cylinder: &PosedCylinder,
         limit: f64,
-        candidates: &[usize],
     ) -> Option<PairDistance> {
         let (centre, reach) = cylinder.bounding_sphere();
         let mut best: Option<PairDistance> = None;
-        for &j in candidates {
-            let obstacle = &self.obstacles()[j];
+        for (j, obstacle) in self.active_obstacles() {
             let best_distance = best.map_or(limit, |b| b.distance);
             let (c, r) = obstacle.bounding_sphere();
             let bound = best_distance + reach + r;
@@ -170,40 +164,5 @@ impl CollisionWorld {
             }
         }
         best
-    }
-}
-
-/// Per cylinder, the obstacles that can matter over some stretch of motion (an edge's broad
-/// phase, see `edge.rs`): `ids[offsets[k]..offsets[k + 1]]` for cylinder k.
-#[derive(Debug, Clone, Default)]
-pub(super) struct Nearby {
-    offsets: Vec<usize>,
-    ids: Vec<usize>,
-}
-
-impl Nearby {
-    /// Keeps, for each cylinder k, the active obstacles `keep(k, obstacle)` accepts.
-    pub fn fill(
-        &mut self,
-        world: &CollisionWorld,
-        cylinders: usize,
-        mut keep: impl FnMut(usize, &Obstacle) -> bool,
-    ) {
-        self.offsets.clear();
-        self.ids.clear();
-        self.offsets.push(0);
-        for k in 0..cylinders {
-            self.ids.extend(
-                world
-                    .active_obstacles()
-                    .filter(|(_, obstacle)| keep(k, obstacle))
-                    .map(|(j, _)| j),
-            );
-            self.offsets.push(self.ids.len());
-        }
-    }
-
-    pub fn of(&self, cylinder: usize) -> &[usize] {
-        &self.ids[self.offsets[cylinder]..self.offsets[cylinder + 1]]
     }
 }

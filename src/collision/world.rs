@@ -54,13 +54,6 @@ pub struct Scratch {
     cylinders: Vec<PosedCylinder>,
 }
 
-impl Scratch {
-    /// The cylinders as the last [`CollisionWorld::pose_cylinders`] posed them.
-    pub(super) fn posed(&self) -> &[PosedCylinder] {
-        &self.cylinders
-    }
-}
-
 /// A robot, its cylinders, the obstacles it must avoid and the clearance; with
 /// [`CollisionWorld::with_world`] also the floor and its own cylinders.
 #[derive(Debug, Clone)]
@@ -187,11 +180,6 @@ impl CollisionWorld {
 
     pub(super) fn active_obstacles(&self) -> impl Iterator<Item = (usize, &Obstacle)> + '_ {
         self.active.iter().map(|&j| (j, &self.obstacles[j]))
-    }
-
-    /// The indices of the active obstacles.
-    pub(super) fn active_indices(&self) -> &[usize] {
-        &self.active
     }
 
     pub(super) fn pairs(&self) -> &[CheckedPair] {
