@@ -49,14 +49,20 @@ pub(super) fn alt_sign(k: usize) -> f64 {
 
 /// Monomial coefficients `c_k` (of `sum c_k s^k`) to Bernstein control points.
 pub(super) fn monomial_to_bernstein(c: &[f64]) -> Vec<f64> {
+    let mut control = Vec::with_capacity(c.len());
+    monomial_to_bernstein_into(c, &mut control);
+    control
+}
+
+/// [`monomial_to_bernstein`] into `control` (cleared first), for loops that reuse it.
+pub(super) fn monomial_to_bernstein_into(c: &[f64], control: &mut Vec<f64>) {
     let n = c.len() - 1;
-    (0..=n)
-        .map(|j| {
-            (0..=j)
-                .map(|k| binomial(j, k) / binomial(n, k) * c[k])
-                .sum()
-        })
-        .collect()
+    control.clear();
+    control.extend((0..=n).map(|j| {
+        (0..=j)
+            .map(|k| binomial(j, k) / binomial(n, k) * c[k])
+            .sum::<f64>()
+    }));
 }
 
 /// Bernstein control points to monomial coefficients.
@@ -90,12 +96,21 @@ fn shift(c: &[f64], a: f64, len: f64) -> Vec<f64> {
 
 /// Monomial coefficients of the `order`-th derivative (with respect to s).
 pub(super) fn derivative(c: &[f64], order: usize) -> Vec<f64> {
+    let mut d = Vec::with_capacity(c.len());
+    derivative_into(c, order, &mut d);
+    d
+}
+
+/// [`derivative`] into `d` (cleared first), for loops that reuse it.
+pub(super) fn derivative_into(c: &[f64], order: usize, d: &mut Vec<f64>) {
+    d.clear();
     if order >= c.len() {
-        return vec![0.0];
+        d.push(0.0);
+        return;
     }
-    (order..c.len())
-        .map(|k| c[k] * ((k - order + 1)..=k).map(|f| f as f64).product::<f64>())
-        .collect()
+    d.extend(
+        (order..c.len()).map(|k| c[k] * ((k - order + 1)..=k).map(|f| f as f64).product::<f64>()),
+    );
 }
 
 /// The linear map from the Bernstein control points of a degree-n polynomial on [0, 1] to the

@@ -21,7 +21,7 @@ const SAMPLE_CHUNK: usize = 512;
 const BOUND_PIECES: usize = 16;
 
 /// The state of all joints at one time.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Sample {
     /// Time, s.
     pub t: f64,
@@ -259,21 +259,25 @@ impl PiecewisePoly {
                 max,
             });
         }
-        // Chunks in parallel; within one the times increase, so the piece is found by walking
-        // on from the chunk's first, not by a search each time.
+        // Chunks in parallel, each written in its place (gathering them moved the whole
+        // result); within one the times increase, so the piece is found by walking on from
+        // the chunk's first, not by a search each time.
         let last = self.durations.len() - 1;
-        Ok(times
-            .par_chunks(SAMPLE_CHUNK)
-            .flat_map_iter(|chunk| {
+        let mut samples = Vec::with_capacity(times.len());
+        samples.resize_with(times.len(), Sample::default);
+        samples
+            .par_chunks_mut(SAMPLE_CHUNK)
+            .zip(times.par_chunks(SAMPLE_CHUNK))
+            .for_each(|(out, chunk)| {
                 let mut piece = self.locate(chunk[0]).0;
-                chunk.iter().map(move |&t| {
+                for (sample, &t) in out.iter_mut().zip(chunk) {
                     while piece < last && self.breaks[piece + 1] <= t {
                         piece += 1;
                     }
-                    self.piece_sample(piece, self.normalised_time(piece, t), t)
-                })
-            })
-            .collect())
+                    *sample = self.piece_sample(piece, self.normalised_time(piece, t), t);
+                }
+            });
+        Ok(samples)
     }
 
     /// A guaranteed upper bound, per joint, of `max |d^order q / dt^order|` over [0, T].

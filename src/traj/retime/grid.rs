@@ -93,7 +93,9 @@ impl Grid {
         }
         let measured: Vec<(Interval, Vec<JointSpan>)> = places
             .into_par_iter()
-            .map(|(piece, s0, s1)| measure_interval(curve, piece, s0, s1))
+            .map_init(Polynomials::default, |buffers, (piece, s0, s1)| {
+                measure_interval(curve, piece, s0, s1, buffers)
+            })
             .collect();
         grid.spans.reserve(measured.len() * dof);
         for (interval, spans) in measured {
@@ -142,23 +144,37 @@ impl Grid {
     }
 }
 
+/// Coefficient buffers one thread reuses from interval to interval instead of three
+/// allocations per joint and interval.
+#[derive(Default)]
+struct Polynomials {
+    local: Vec<f64>,
+    velocity: Vec<f64>,
+    control: Vec<f64>,
+}
+
 /// Interval `[s0, s1]` of curve piece `piece` and its spans, one per joint.
 fn measure_interval(
     curve: &PiecewisePoly,
     piece: usize,
     s0: f64,
     s1: f64,
+    buffers: &mut Polynomials,
 ) -> (Interval, Vec<JointSpan>) {
     let len = curve.durations()[piece] * (s1 - s0);
     let mut moving = false;
-    let mut local = Vec::new();
+    let Polynomials {
+        local,
+        velocity,
+        control,
+    } = buffers;
     let spans = (0..curve.dof())
         .map(|joint| {
-            compose_into(curve.piece_coeffs(piece, joint), &[s0, s1 - s0], &mut local);
+            compose_into(curve.piece_coeffs(piece, joint), &[s0, s1 - s0], local);
             // The first derivative in monomial form, then control points: the position's
             // magnitude never enters the rounding of a derivative.
-            let velocity = bernstein::derivative(&local, 1);
-            let mut control = bernstein::monomial_to_bernstein(&velocity);
+            bernstein::derivative_into(local, 1, velocity);
+            bernstein::monomial_to_bernstein_into(velocity, control);
             let mut span = JointSpan::default();
             for order in 1..=ORDERS {
                 let scale = len.powi(order as i32);
@@ -171,7 +187,7 @@ fn measure_interval(
                     2 => span.d2 = ends,
                     _ => {}
                 }
-                differentiate_bernstein(&mut control);
+                differentiate_bernstein(control);
             }
             moving |= span.bound[0] > 0.0;
             span
