@@ -130,7 +130,8 @@ impl CollisionWorld {
             let best_distance = best.map_or(limit, |b| b.distance);
             let (c, r) = obstacle.bounding_sphere();
             let bound = best_distance + reach + r;
-            if bound < f64::INFINITY && (c - centre).norm_squared() >= bound * bound {
+            // An infinite bound squares to infinity, which no distance reaches.
+            if (c - centre).norm_squared() >= bound * bound {
                 continue;
             }
             let distance = cylinder_obstacle_distance(cylinder, obstacle);

@@ -63,8 +63,9 @@ pub struct CollisionWorld {
     twists: Vec<(f64, f64)>,
     slots: Vec<CylinderSlot>,
     obstacles: Vec<Obstacle>,
-    /// Indices into `obstacles` that are checked (the touched target is left out).
-    active: Vec<usize>,
+    /// The obstacles that are checked (the touched target is left out) with their indices
+    /// into `obstacles`: copies side by side, so the hot loops read them without indirection.
+    active: Vec<(usize, Obstacle)>,
     clearance: f64,
     /// `motion_radius[k][j]`: bound on how far any point of cylinder k can be from joint j's
     /// axis, for every configuration. A joint change dq moves it at most |dq| times that.
@@ -90,9 +91,7 @@ impl CollisionWorld {
                 radius: c.radius,
             })
             .collect();
-        let active = (0..obstacles.len())
-            .filter(|i| !ignored.contains(i))
-            .collect();
+        let active = active_obstacles(&obstacles, ignored);
         let motion_radius = slots.iter().map(|s| motion_radii(&robot, s)).collect();
         Self {
             twists: robot.twist_sin_cos(),
@@ -166,9 +165,7 @@ impl CollisionWorld {
     /// The same world with another obstacle set (the indices of `ignored` refer to it).
     pub fn with_obstacles(&self, obstacles: Vec<Obstacle>, ignored: &[usize]) -> Self {
         Self {
-            active: (0..obstacles.len())
-                .filter(|i| !ignored.contains(i))
-                .collect(),
+            active: active_obstacles(&obstacles, ignored),
             obstacles,
             ..self.clone()
         }
@@ -179,7 +176,7 @@ impl CollisionWorld {
     }
 
     pub(super) fn active_obstacles(&self) -> impl Iterator<Item = (usize, &Obstacle)> + '_ {
-        self.active.iter().map(|&j| (j, &self.obstacles[j]))
+        self.active.iter().map(|(j, obstacle)| (*j, obstacle))
     }
 
     pub(super) fn pairs(&self) -> &[CheckedPair] {
@@ -204,6 +201,16 @@ impl CollisionWorld {
         }
         &scratch.cylinders
     }
+}
+
+/// The obstacles not in `ignored`, with their indices.
+fn active_obstacles(obstacles: &[Obstacle], ignored: &[usize]) -> Vec<(usize, Obstacle)> {
+    obstacles
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !ignored.contains(i))
+        .map(|(i, obstacle)| (i, *obstacle))
+        .collect()
 }
 
 /// Upper bounds, per joint, on the distance from the joint's axis to any point of the
