@@ -1,7 +1,7 @@
 //! Planners on the shipped scenes, checked by an independent dense sweep; proven edges; the
 //! event log; the goal-steered RRT's parameters; failures.
 
-use armviz::collision::{Ball, CollisionWorld, EdgeScratch, EdgeVerdict, balls};
+use armviz::collision::{Ball, CollisionWorld, ConfigMargins, EdgeScratch, EdgeVerdict, balls};
 use armviz::plan::{
     Algorithm, Failure, NearestIndex, Outcome, PlannerConfig, Prover, Sampler, distance,
     path_length, search, shorten,
@@ -164,6 +164,64 @@ fn proven_free_edges_hold_under_a_dense_check() {
         }
     }
     assert!(free > 30, "only {free} free edges: the test needs more");
+}
+
+#[test]
+fn an_edge_from_a_known_end_skips_its_check_and_keeps_the_verdict() {
+    // The whole model, so that self pairs' margins are carried too.
+    let scene = builtin_scene("seed").unwrap();
+    let world = scene.collision_world();
+    assert!(world.checked_pairs().count() > 0);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut scratch, mut alone) = (EdgeScratch::default(), EdgeScratch::default());
+    let (mut reused, mut blocked) = (0, 0);
+    let (mut checks_from, mut checks_fresh) = (0, 0);
+    for _ in 0..60 {
+        let mut a = scene.start.clone();
+        let mut known: Option<ConfigMargins> = None;
+        for _ in 0..20 {
+            let b: Vec<f64> = a
+                .iter()
+                .map(|x| x + rng.random_range(-0.15..0.15))
+                .collect();
+            let from = world.prove_edge_from(&a, known.as_ref(), &b, &mut scratch);
+            let fresh = world.prove_edge(&a, &b, &mut alone);
+            assert_eq!(from.is_free(), fresh.is_free(), "{a:?} -> {b:?}");
+            if known.is_some() {
+                reused += 1;
+                checks_from += from.checks;
+                checks_fresh += fresh.checks;
+            }
+            if !from.is_free() {
+                blocked += 1;
+                break;
+            }
+            // Free: every configuration of it keeps the clearance (dense check).
+            for k in 0..=50 {
+                let q: Vec<f64> = a
+                    .iter()
+                    .zip(&b)
+                    .map(|(x, y)| x + k as f64 / 50.0 * (y - x))
+                    .collect();
+                assert!(
+                    !world.check(&q).collides(),
+                    "proven free, collides at {k}/50"
+                );
+            }
+            known = Some(scratch.end_margins().clone());
+            a = b;
+        }
+    }
+    assert!(
+        reused > 100 && blocked > 10,
+        "{reused} reused, {blocked} blocked"
+    );
+    // The start is not checked again; a known margin may be a cap below the true one, so
+    // an edge can need a split more, but not as many as it saves.
+    assert!(
+        checks_from < checks_fresh,
+        "{checks_from} checks from known starts, {checks_fresh} fresh"
+    );
 }
 
 #[test]

@@ -66,11 +66,42 @@ impl EdgeReport {
     }
 }
 
+/// Lower bounds on the margins (distance − clearance) of one free configuration: per
+/// cylinder against the static world, per checked self pair. Any edge from it gets its free
+/// radius there from these and its own weights, without checking the configuration again: a
+/// search's edges start at tree nodes, which the edges that made them already checked.
+///
+/// They belong to the world that measured them.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ConfigMargins {
+    cylinders: Vec<f64>,
+    pairs: Vec<f64>,
+}
+
+impl ConfigMargins {
+    /// The free radius these margins give an edge with `scratch`'s weights, up to `need`.
+    fn radius(&self, scratch: &EdgeScratch, need: f64) -> f64 {
+        let per = |margins: &[f64], weights: &[f64]| {
+            margins
+                .iter()
+                .zip(weights)
+                .map(|(m, w)| if *w > 0.0 { m / w } else { f64::INFINITY })
+                .fold(f64::INFINITY, f64::min)
+        };
+        need.min(per(&self.cylinders, &scratch.weights))
+            .min(per(&self.pairs, &scratch.pair_weights))
+    }
+}
+
 /// Reusable buffers for edge proofs, one per thread.
 #[derive(Debug, Clone, Default)]
 pub struct EdgeScratch {
     check: Scratch,
     margins: Vec<f64>,
+    /// The checked self pairs' margin bounds of the last check, in the world's pair order.
+    pair_margins: Vec<f64>,
+    /// The margins at the end of the last edge proven free.
+    end: ConfigMargins,
     /// Each posed cylinder's bounding sphere, once per configuration for all its pairs.
     spheres: Vec<(Point3<f64>, f64)>,
     weights: Vec<f64>,
@@ -82,17 +113,39 @@ pub struct EdgeScratch {
     checks: u32,
 }
 
+impl EdgeScratch {
+    /// The margins at the end of the last edge these buffers proved free (undefined after an
+    /// edge that was not).
+    pub fn end_margins(&self) -> &ConfigMargins {
+        &self.end
+    }
+}
+
 impl CollisionWorld {
     /// Proves the straight joint-space edge from `a` to `b` free, or finds where it is not.
     pub fn prove_edge(&self, a: &[f64], b: &[f64], scratch: &mut EdgeScratch) -> EdgeReport {
+        self.prove_edge_from(a, None, b, scratch)
+    }
+
+    /// [`Self::prove_edge`], with `a`'s margins where they are known (from
+    /// [`EdgeScratch::end_margins`] of the edge that reached `a`), which saves checking `a`.
+    pub fn prove_edge_from(
+        &self,
+        a: &[f64],
+        a_margins: Option<&ConfigMargins>,
+        b: &[f64],
+        scratch: &mut EdgeScratch,
+    ) -> EdgeReport {
         scratch.joint_rates.clear();
         scratch
             .joint_rates
             .extend(a.iter().zip(b).map(|(x, y)| (y - x).abs()));
         self.weights_from_joint_rates(scratch);
+        let start_radius = a_margins.map(|m| m.radius(scratch, 1.0));
         self.cover(
             [0.0, 1.0],
             |s, q| q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x))),
+            start_radius,
             scratch,
         )
     }
@@ -117,7 +170,7 @@ impl CollisionWorld {
         scratch
             .pair_weights
             .extend(self.checked_pairs().map(|[a, b]| weights[a] + weights[b]));
-        self.cover(span, config_at, scratch)
+        self.cover(span, config_at, None, scratch)
     }
 
     /// Proves a joint-space curve free over `span` when joint j changes by at most
@@ -133,7 +186,7 @@ impl CollisionWorld {
         scratch.joint_rates.clear();
         scratch.joint_rates.extend_from_slice(joint_rates);
         self.weights_from_joint_rates(scratch);
-        self.cover(span, config_at, scratch)
+        self.cover(span, config_at, None, scratch)
     }
 
     /// `scratch.weights` and `scratch.pair_weights` from `scratch.joint_rates`.
@@ -153,11 +206,14 @@ impl CollisionWorld {
             .extend(self.pairs().iter().map(|pair| pair.weight(rates)));
     }
 
-    /// The cover search over `span`, with `scratch.weights` already set.
+    /// The cover search over `span`, with `scratch.weights` already set; `start_radius`, the
+    /// free radius at `span[0]` where it is known, saves checking there. The margins at
+    /// `span[1]` are kept in `scratch.end`.
     fn cover(
         &self,
         span: [f64; 2],
         mut config_at: impl FnMut(f64, &mut Vec<f64>),
+        start_radius: Option<f64>,
         scratch: &mut EdgeScratch,
     ) -> EdgeReport {
         scratch.margins.resize(self.cylinder_count(), 0.0);
@@ -171,7 +227,7 @@ impl CollisionWorld {
         // A radius counts only up to the length of the intervals it ends (see `free_radius`).
         let whole = (span[1] - span[0]).abs();
         let verdict = 'search: {
-            let r0 = match radius_at(span[0], whole, scratch) {
+            let r0 = match start_radius.map_or_else(|| radius_at(span[0], whole, scratch), Ok) {
                 Ok(r) => r,
                 Err(contact) => {
                     break 'search EdgeVerdict::Collides {
@@ -189,6 +245,8 @@ impl CollisionWorld {
                     };
                 }
             };
+            scratch.end.cylinders.clone_from(&scratch.margins);
+            scratch.end.pairs.clone_from(&scratch.pair_margins);
             scratch.queue.clear();
             scratch.queue.push_back((span[0], r0, span[1], r1));
             while let Some((s0, r0, s1, r1)) = scratch.queue.pop_front() {
@@ -248,6 +306,8 @@ impl CollisionWorld {
         scratch
             .spheres
             .extend(cylinders.iter().map(PosedCylinder::bounding_sphere));
+        // Each pair's margin bound, kept for edges that start here (`ConfigMargins`).
+        scratch.pair_margins.clear();
         for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {
             let [a, b] = pair.cylinders;
             let (ca, cb) = (&cylinders[a], &cylinders[b]);
@@ -259,14 +319,13 @@ impl CollisionWorld {
                 (scratch.spheres[a], scratch.spheres[b]);
             let apart = enough + reach_a + reach_b;
             if (centre_a - centre_b).norm_squared() >= apart * apart {
+                scratch.pair_margins.push(enough - clearance);
                 continue;
             }
             let capsule = capsule_lower_bound(ca, cb);
-            if capsule >= enough {
-                continue;
-            }
             if capsule >= clearance {
-                if w > 0.0 {
+                scratch.pair_margins.push(capsule - clearance);
+                if w > 0.0 && capsule < enough {
                     radius = radius.min((capsule - clearance) / w);
                 }
                 continue;
@@ -278,6 +337,7 @@ impl CollisionWorld {
                     distance: cylinder_cylinder_distance(ca, cb),
                 }));
             }
+            scratch.pair_margins.push(lower - clearance);
             if w > 0.0 {
                 radius = radius.min((lower - clearance) / w);
             }

@@ -10,12 +10,15 @@ use rand_chacha::ChaCha8Rng;
 use super::config::PlannerConfig;
 use super::events::EventLog;
 use super::nearest::NearestIndex;
-use crate::collision::{CollisionWorld, Contact, EdgeReport, EdgeScratch};
+use crate::collision::{CollisionWorld, ConfigMargins, Contact, EdgeReport, EdgeScratch};
 
-/// Counts every configuration check and proven edge of one query.
+/// Counts every configuration check and proven edge of one query, and keeps the tree nodes'
+/// margins so that an edge from a node does not check it again.
 pub struct Prover<'w> {
     pub world: &'w CollisionWorld,
     scratch: EdgeScratch,
+    /// By node id, where [`Self::keep_end`] stored them.
+    node_margins: Vec<Option<ConfigMargins>>,
     checks: u64,
     edges: u64,
 }
@@ -25,16 +28,33 @@ impl<'w> Prover<'w> {
         Self {
             world,
             scratch: EdgeScratch::default(),
+            node_margins: Vec::new(),
             checks: 0,
             edges: 0,
         }
     }
 
     pub fn edge(&mut self, a: &[f64], b: &[f64]) -> EdgeReport {
-        let report = self.world.prove_edge(a, b, &mut self.scratch);
+        self.edge_from(None, a, b)
+    }
+
+    /// The edge from `a`, the configuration of tree node `node` where one is given.
+    pub fn edge_from(&mut self, node: Option<u32>, a: &[f64], b: &[f64]) -> EdgeReport {
+        let known = node.and_then(|n| self.node_margins.get(n as usize)?.as_ref());
+        let report = self.world.prove_edge_from(a, known, b, &mut self.scratch);
         self.checks += u64::from(report.checks);
         self.edges += 1;
         report
+    }
+
+    /// Keeps the margins at the end of the last edge, proven free, for tree node `node`
+    /// placed there.
+    pub fn keep_end(&mut self, node: u32) {
+        let at = node as usize;
+        if self.node_margins.len() <= at {
+            self.node_margins.resize(at + 1, None);
+        }
+        self.node_margins[at] = Some(self.scratch.end_margins().clone());
     }
 
     /// The counters of a search whose trees are in `log` and whose edges this prover proved.

@@ -158,7 +158,11 @@ impl StarTree {
     ) -> Result<(u32, f64), Refusal> {
         let mut near_refusal = None;
         for candidate in candidates {
-            let report = prover.edge(log.node(candidate.node as usize), q_new);
+            let report = prover.edge_from(
+                Some(candidate.node),
+                log.node(candidate.node as usize),
+                q_new,
+            );
             match Refusal::of(&report.verdict) {
                 None => return Ok((candidate.node, candidate.cost)),
                 Some(refusal) if candidate.node == near => near_refusal = Some(refusal),
@@ -187,7 +191,7 @@ impl StarTree {
             let through = new_cost + candidate.distance;
             if through + 1e-12 < self.cost[id as usize]
                 && prover
-                    .edge(log.node(new as usize), log.node(id as usize))
+                    .edge_from(Some(new), log.node(new as usize), log.node(id as usize))
                     .is_free()
             {
                 let old = self.parents[id as usize];
@@ -348,6 +352,8 @@ pub fn rrt_star(
                 }
             };
         let new = tree.insert(&mut run.log, &q_new, parent, new_cost);
+        // choose_parent's last edge was the free one that ends at q_new.
+        run.prover.keep_end(new);
         tree.rewire(&mut run.prover, &mut run.log, new, &candidates);
         let best = tree.cost[goal_node as usize];
         if cost_history.last().is_none_or(|(_, c)| best < *c - 1e-12) {
