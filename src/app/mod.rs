@@ -667,7 +667,8 @@ impl ArmvizApp {
                 .default_open(false)
                 .show(ui, |ui| {
                     let path = panels::files::export_path(self, "gif");
-                    match self.film.show(ui, self.model.plan.as_ref(), path) {
+                    let ghosts = self.ik.replay_ghosts;
+                    match self.film.show(ui, self.model.plan.as_ref(), path, ghosts) {
                         Some(Ok(text)) => self.info(text),
                         Some(Err(text)) => self.error(text),
                         None => {}

@@ -73,7 +73,13 @@ pub fn film(args: &FilmArgs) -> Result<(), CliError> {
     };
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("film: {e}")))?;
     let gif = film
-        .gif(&mut headless, &scene, &timeline, |_, _| {})
+        .gif(
+            &mut headless,
+            &scene,
+            &timeline,
+            Some(&planned.goal),
+            |_, _| {},
+        )
         .map_err(|e| match e {
             FilmError::Render(size @ RenderError::InvalidSize { .. }) => {
                 CliError::input(format!("film: {size}"))

@@ -6,9 +6,11 @@ use std::time::Duration;
 use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame};
 
-use super::timeline::{Play, Timeline};
+use super::ghosts::{GOAL_GHOST, START_GHOST, ghost_cylinders};
+use super::timeline::{Moment, Play, Timeline};
 use super::{build_frame, default_camera};
-use crate::render::{Headless, RenderError};
+use crate::collision::CollisionWorld;
+use crate::render::{self, Headless, RenderError};
 use crate::scene::Scene;
 
 /// The encoder's quantisation effort, 1 (best) to 30 (fastest): 10 is the gif crate's own
@@ -38,12 +40,15 @@ pub enum FilmError {
 
 impl Film {
     /// The GIF of `timeline` in `scene` seen by the default camera, the arm at the scene's
-    /// start where a moment does not place it. `progress(done, total)` follows each frame.
+    /// start where a moment does not place it; with `goal`, ghosts of the start and the goal
+    /// stand in every frame, as in the window's replay. `progress(done, total)` follows each
+    /// frame.
     pub fn gif(
         &self,
         headless: &mut Headless,
         scene: &Scene,
         timeline: &Timeline,
+        goal: Option<&[f64]>,
         mut progress: impl FnMut(usize, usize),
     ) -> Result<Vec<u8>, FilmError> {
         let moments = timeline.moments(self.play, self.frames);
@@ -57,8 +62,7 @@ impl Film {
         let delay = Delay::from_saturating_duration(Duration::from_secs_f64(1.0 / self.fps));
         let world = scene.collision_world();
         for (done, moment) in moments.iter().enumerate() {
-            let shown = timeline.show(*moment, &scene.start);
-            let frame = build_frame(&shown.in_scene(scene, &world, default_camera()));
+            let frame = film_frame(scene, &world, timeline, *moment, goal);
             let image = headless.render_png(&frame, self.width, self.height)?;
             encoder.encode_frame(Frame::from_parts(image, 0, 0, delay))?;
             progress(done + 1, moments.len());
@@ -66,4 +70,22 @@ impl Film {
         drop(encoder);
         Ok(gif)
     }
+}
+
+/// One frame of a film: `moment` of `timeline`, with start and goal ghosts where `goal` is
+/// given.
+pub fn film_frame(
+    scene: &Scene,
+    world: &CollisionWorld,
+    timeline: &Timeline,
+    moment: Moment,
+    goal: Option<&[f64]>,
+) -> render::Frame {
+    let shown = timeline.show(moment, &scene.start);
+    let mut frame = build_frame(&shown.in_scene(scene, world, default_camera()));
+    if let Some(goal) = goal {
+        let ends = [(scene.start.as_slice(), START_GHOST), (goal, GOAL_GHOST)];
+        frame.cylinders.extend(ghost_cylinders(world, &ends));
+    }
+    frame
 }

@@ -420,3 +420,24 @@ fn decimation_keeps_the_branch_and_at_most_the_budget_and_fading_dims_old_edges(
         .fold((1.0f32, 0.0f32), |(lo, hi), &a| (lo.min(a), hi.max(a)));
     assert!(faintest < 0.3 && strongest == 1.0, "{faintest} {strongest}");
 }
+
+#[test]
+fn a_film_frame_stands_start_and_goal_ghosts_beside_the_arm_when_asked() {
+    let (scene, planned, _) = seed();
+    let world = scene.collision_world();
+    let timeline = timeline();
+    let moment = Moment::Trajectory(0.5);
+    let plain = film_frame(scene, &world, &timeline, moment, None);
+    let with = film_frame(scene, &world, &timeline, moment, Some(&planned.goal));
+    let moving = scene
+        .robot
+        .cylinders
+        .iter()
+        .filter(|c| c.frame != 0)
+        .count();
+    assert_eq!(with.cylinders.len(), plain.cylinders.len() + 2 * moving);
+    assert_eq!(with.cylinders[..plain.cylinders.len()], plain.cylinders[..]);
+    let ghosts = &with.cylinders[plain.cylinders.len()..];
+    assert!(ghosts[..moving].iter().all(|c| c.color == START_GHOST));
+    assert!(ghosts[moving..].iter().all(|c| c.color == GOAL_GHOST));
+}

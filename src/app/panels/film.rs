@@ -46,12 +46,14 @@ impl Default for FilmExport {
 
 impl FilmExport {
     /// The panel; returns what became of a finished export (`Err`: why it failed), for the
-    /// status bar. `path` is where the film goes, or why there is nowhere.
+    /// status bar. `path` is where the film goes, or why there is nowhere; `ghosts`: with the
+    /// start and goal ghosts, as the replay shows them.
     pub fn show(
         &mut self,
         ui: &mut Ui,
         plan: Option<&PlanView>,
         path: Result<PathBuf, String>,
+        ghosts: bool,
     ) -> Option<Result<String, String>> {
         ui.horizontal(|ui| {
             ui.radio_value(&mut self.play, Play::Trajectory, "Trajectory");
@@ -84,7 +86,7 @@ impl FilmExport {
                     && let Some(plan) = planned
                 {
                     match path {
-                        Ok(path) => self.start(ui.ctx(), plan, path),
+                        Ok(path) => self.start(ui.ctx(), plan, path, ghosts),
                         Err(e) => return Some(Err(e)),
                     }
                 }
@@ -93,7 +95,7 @@ impl FilmExport {
         finished
     }
 
-    fn start(&mut self, ctx: &egui::Context, plan: &PlanView, path: PathBuf) {
+    fn start(&mut self, ctx: &egui::Context, plan: &PlanView, path: PathBuf, ghosts: bool) {
         let Some(planned) = plan.planned() else {
             return;
         };
@@ -116,7 +118,8 @@ impl FilmExport {
                 let gif = Headless::new()
                     .map_err(|e| e.to_string())
                     .and_then(|mut headless| {
-                        film.gif(&mut headless, &scene, &timeline, |done, _| {
+                        let goal = ghosts.then_some(planned.goal.as_slice());
+                        film.gif(&mut headless, &scene, &timeline, goal, |done, _| {
                             counter.store(done, Ordering::Relaxed);
                             ctx.request_repaint();
                         })
