@@ -71,7 +71,10 @@ impl EdgeReport {
 /// radius there from these and its own weights, without checking the configuration again: a
 /// search's edges start at tree nodes, which the edges that made them already checked.
 ///
-/// They belong to the world that measured them.
+/// A margin is measured only as far as its own edge needed (see `free_radius`), so it can be
+/// below the true one: an edge that moves a cylinder faster than the measuring edge did gets
+/// a smaller start radius than a fresh check would give, and may need more splits. They
+/// belong to the world that measured them.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ConfigMargins {
     cylinders: Vec<f64>,
