@@ -208,7 +208,9 @@ fn an_edge_from_a_known_end_skips_its_check_and_keeps_the_verdict() {
                     "proven free, collides at {k}/50"
                 );
             }
-            known = Some(scratch.end_margins().clone());
+            known = scratch.end_margins(&b);
+            assert!(known.is_some(), "a free edge keeps its end's margins");
+            assert_eq!(scratch.end_margins(&a), None, "only for the end itself");
             a = b;
         }
     }

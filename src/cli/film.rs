@@ -7,7 +7,7 @@ use super::CliError;
 use super::snapshot::parse_size;
 use crate::render::{Headless, RenderError};
 use crate::scene::Scene;
-use crate::view::{Film, FilmError, Play, Timeline, Traces};
+use crate::view::{EndGhosts, Film, FilmError, Play, Timeline, Traces};
 
 /// Most frames a film may have: at the default size a frame takes a few tenths of a second
 /// to render and quantise in software.
@@ -71,15 +71,12 @@ pub fn film(args: &FilmArgs) -> Result<(), CliError> {
         height,
         fps: args.fps,
     };
+    let ghosts = EndGhosts {
+        goal: Some(&planned.goal),
+    };
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("film: {e}")))?;
     let gif = film
-        .gif(
-            &mut headless,
-            &scene,
-            &timeline,
-            Some(&planned.goal),
-            |_, _| {},
-        )
+        .gif(&mut headless, &scene, &timeline, Some(ghosts), |_, _| {})
         .map_err(|e| match e {
             FilmError::Render(size @ RenderError::InvalidSize { .. }) => {
                 CliError::input(format!("film: {size}"))

@@ -66,17 +66,19 @@ impl EdgeReport {
     }
 }
 
-/// Lower bounds on the margins (distance − clearance) of one free configuration: per
-/// cylinder against the static world, per checked self pair. Any edge from it gets its free
-/// radius there from these and its own weights, without checking the configuration again: a
-/// search's edges start at tree nodes, which the edges that made them already checked.
+/// Lower bounds on the margins (distance − clearance) of one free configuration, `q`: per
+/// cylinder against the static world, per checked self pair. Any edge from `q` gets its free
+/// radius there from these and its own weights, without checking `q` again: a search's edges
+/// start at tree nodes, which the edges that made them already checked.
 ///
 /// A margin is measured only as far as its own edge needed (see `free_radius`), so it can be
 /// below the true one: an edge that moves a cylinder faster than the measuring edge did gets
-/// a smaller start radius than a fresh check would give, and may need more splits. They
-/// belong to the world that measured them.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// a smaller start radius than a fresh check would give, and may need more splits (one the
+/// measuring edge did not move at all has margin 0 here). They belong to the world that
+/// measured them; only [`EdgeScratch::end_margins`] makes them.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ConfigMargins {
+    q: Vec<f64>,
     cylinders: Vec<f64>,
     pairs: Vec<f64>,
 }
@@ -84,6 +86,8 @@ pub struct ConfigMargins {
 impl ConfigMargins {
     /// The free radius these margins give an edge with `scratch`'s weights, up to `need`.
     fn radius(&self, scratch: &EdgeScratch, need: f64) -> f64 {
+        debug_assert_eq!(self.cylinders.len(), scratch.weights.len());
+        debug_assert_eq!(self.pairs.len(), scratch.pair_weights.len());
         let per = |margins: &[f64], weights: &[f64]| {
             margins
                 .iter()
@@ -103,8 +107,13 @@ pub struct EdgeScratch {
     margins: Vec<f64>,
     /// The checked self pairs' margin bounds of the last check, in the world's pair order.
     pair_margins: Vec<f64>,
-    /// The margins at the end of the last edge proven free.
-    end: ConfigMargins,
+    /// The margins at the end of the last edge's span, valid while `end_valid` (the end
+    /// checked free).
+    end_cylinders: Vec<f64>,
+    end_pairs: Vec<f64>,
+    end_valid: bool,
+    /// The configuration those margins were measured at.
+    end_q: Vec<f64>,
     /// Each posed cylinder's bounding sphere, once per configuration for all its pairs.
     spheres: Vec<(Point3<f64>, f64)>,
     weights: Vec<f64>,
@@ -117,10 +126,14 @@ pub struct EdgeScratch {
 }
 
 impl EdgeScratch {
-    /// The margins at the end of the last edge these buffers proved free (undefined after an
-    /// edge that was not).
-    pub fn end_margins(&self) -> &ConfigMargins {
-        &self.end
+    /// The margins at `q` if it is exactly where the last edge these buffers proved free
+    /// ended; `None` otherwise.
+    pub fn end_margins(&self, q: &[f64]) -> Option<ConfigMargins> {
+        (self.end_valid && self.end_q == q).then(|| ConfigMargins {
+            q: self.end_q.clone(),
+            cylinders: self.end_cylinders.clone(),
+            pairs: self.end_pairs.clone(),
+        })
     }
 }
 
@@ -132,6 +145,7 @@ impl CollisionWorld {
 
     /// [`Self::prove_edge`], with `a`'s margins where they are known (from
     /// [`EdgeScratch::end_margins`] of the edge that reached `a`), which saves checking `a`.
+    /// Margins of another configuration are not used.
     pub fn prove_edge_from(
         &self,
         a: &[f64],
@@ -144,10 +158,19 @@ impl CollisionWorld {
             .joint_rates
             .extend(a.iter().zip(b).map(|(x, y)| (y - x).abs()));
         self.weights_from_joint_rates(scratch);
-        let start_radius = a_margins.map(|m| m.radius(scratch, 1.0));
+        let start_radius = a_margins
+            .filter(|m| m.q == a)
+            .map(|m| m.radius(scratch, 1.0));
+        // The end is b itself, not a + 1 (b - a), which can differ by an ulp.
         self.cover(
             [0.0, 1.0],
-            |s, q| q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x))),
+            |s, q| {
+                if s == 1.0 {
+                    q.extend_from_slice(b);
+                } else {
+                    q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x)));
+                }
+            },
             start_radius,
             scratch,
         )
@@ -211,7 +234,7 @@ impl CollisionWorld {
 
     /// The cover search over `span`, with `scratch.weights` already set; `start_radius`, the
     /// free radius at `span[0]` where it is known, saves checking there. The margins at
-    /// `span[1]` are kept in `scratch.end`.
+    /// `span[1]` are kept in `scratch` when it checks free.
     fn cover(
         &self,
         span: [f64; 2],
@@ -220,6 +243,7 @@ impl CollisionWorld {
         scratch: &mut EdgeScratch,
     ) -> EdgeReport {
         scratch.margins.resize(self.cylinder_count(), 0.0);
+        scratch.end_valid = false;
         let min_interval = MIN_INTERVAL * (span[1] - span[0]).abs().max(f64::MIN_POSITIVE);
         scratch.checks = 0;
         let mut radius_at = |s: f64, need: f64, scratch: &mut EdgeScratch| {
@@ -248,8 +272,11 @@ impl CollisionWorld {
                     };
                 }
             };
-            scratch.end.cylinders.clone_from(&scratch.margins);
-            scratch.end.pairs.clone_from(&scratch.pair_margins);
+            // `scratch.q` is still the configuration the end check measured.
+            scratch.end_q.clone_from(&scratch.q);
+            scratch.end_cylinders.clone_from(&scratch.margins);
+            scratch.end_pairs.clone_from(&scratch.pair_margins);
+            scratch.end_valid = true;
             scratch.queue.clear();
             scratch.queue.push_back((span[0], r0, span[1], r1));
             while let Some((s0, r0, s1, r1)) = scratch.queue.pop_front() {

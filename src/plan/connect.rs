@@ -49,7 +49,7 @@ pub(super) fn connect_trees(
         let refusal = if q_new == q_near {
             Some(Refusal::Degenerate)
         } else {
-            Refusal::of(&run.prover.edge_from(Some(near), &q_near, &q_new).verdict)
+            Refusal::of(&run.prover.edge_from(&run.log, near, &q_new).verdict)
         };
         if let Some(refusal) = refusal {
             run.log
@@ -58,7 +58,7 @@ pub(super) fn connect_trees(
             continue;
         }
         let new = run.log.add_node(&q_new, near, active as u8);
-        run.prover.keep_end(new);
+        run.prover.keep_end(&run.log, new);
         trees[active].insert(&q_new, new);
 
         // Connect: step the other tree toward q_new until it arrives or is stopped.
@@ -67,7 +67,7 @@ pub(super) fn connect_trees(
         loop {
             let q_tip = run.log.node(tip as usize).to_vec();
             let (q_step, arrived) = steer(&q_tip, &q_new, config.range);
-            if !run.prover.edge_from(Some(tip), &q_tip, &q_step).is_free() {
+            if !run.prover.edge_from(&run.log, tip, &q_step).is_free() {
                 break;
             }
             if arrived {
@@ -75,7 +75,7 @@ pub(super) fn connect_trees(
                 break;
             }
             let id = run.log.add_node(&q_step, tip, other as u8);
-            run.prover.keep_end(id);
+            run.prover.keep_end(&run.log, id);
             trees[other].insert(&q_step, id);
             tip = id;
         }

@@ -106,7 +106,8 @@ pub struct BlockedExtension {
     pub iteration: u32,
     /// The configuration it tried to reach.
     pub target: Vec<f32>,
-    /// Edge parameter of the colliding configuration the proof found: near + hit (target − near).
+    /// Edge parameter of the colliding configuration the proof found: near + hit (target − near),
+    /// to f32 precision (enough to draw it).
     pub hit: f32,
 }
 
@@ -240,7 +241,7 @@ impl EventLog {
             + self
                 .blocked
                 .iter()
-                .map(|b| 2 * size_of::<u32>() + b.target.len() * size_of::<f32>())
+                .map(|b| size_of::<u32>() + (1 + b.target.len()) * size_of::<f32>())
                 .sum::<usize>();
         bytes as f64 / self.events.len() as f64
     }

@@ -77,14 +77,14 @@ pub fn goal_steered_rrt(
         } else if q_new == q_near {
             Some(Refusal::Degenerate)
         } else {
-            Refusal::of(&run.prover.edge_from(Some(near), &q_near, &q_new).verdict)
+            Refusal::of(&run.prover.edge_from(&run.log, near, &q_new).verdict)
         };
         if let Some(refusal) = refusal {
             run.log.record_refused(&sample, 0, near, &q_new, refusal);
             continue;
         }
         let new = run.log.add_node(&q_new, near, 0);
-        run.prover.keep_end(new);
+        run.prover.keep_end(&run.log, new);
         index.insert(&q_new, new);
         // The blog tests q_near (not q_new) against the goal tolerance, then links q_new.
         let near_goal = q_near
@@ -92,7 +92,7 @@ pub fn goal_steered_rrt(
             .zip(goal)
             .zip(&tolerance)
             .all(|((q, g), t)| (g - q).abs() < *t);
-        if near_goal && run.prover.edge_from(Some(new), &q_new, goal).is_free() {
+        if near_goal && run.prover.edge_from(&run.log, new, goal).is_free() {
             found = Some(run.log.add_node(goal, new, 0));
         }
         run.log.record_added(&sample, 0, near, found.is_some());

@@ -35,26 +35,35 @@ impl<'w> Prover<'w> {
     }
 
     pub fn edge(&mut self, a: &[f64], b: &[f64]) -> EdgeReport {
-        self.edge_from(None, a, b)
+        let report = self.world.prove_edge(a, b, &mut self.scratch);
+        self.count(report)
     }
 
-    /// The edge from `a`, the configuration of tree node `node` where one is given.
-    pub fn edge_from(&mut self, node: Option<u32>, a: &[f64], b: &[f64]) -> EdgeReport {
-        let known = node.and_then(|n| self.node_margins.get(n as usize)?.as_ref());
-        let report = self.world.prove_edge_from(a, known, b, &mut self.scratch);
+    /// The edge from tree node `node` of `log` to `b`.
+    pub fn edge_from(&mut self, log: &EventLog, node: u32, b: &[f64]) -> EdgeReport {
+        let known = self
+            .node_margins
+            .get(node as usize)
+            .and_then(Option::as_ref);
+        let report =
+            self.world
+                .prove_edge_from(log.node(node as usize), known, b, &mut self.scratch);
+        self.count(report)
+    }
+
+    fn count(&mut self, report: EdgeReport) -> EdgeReport {
         self.checks += u64::from(report.checks);
         self.edges += 1;
         report
     }
 
-    /// Keeps the margins at the end of the last edge, proven free, for tree node `node`
-    /// placed there.
-    pub fn keep_end(&mut self, node: u32) {
+    /// Keeps node `node`'s margins if the last edge proven free ended exactly there.
+    pub fn keep_end(&mut self, log: &EventLog, node: u32) {
         let at = node as usize;
         if self.node_margins.len() <= at {
             self.node_margins.resize(at + 1, None);
         }
-        self.node_margins[at] = Some(self.scratch.end_margins().clone());
+        self.node_margins[at] = self.scratch.end_margins(log.node(at));
     }
 
     /// The counters of a search whose trees are in `log` and whose edges this prover proved.

@@ -158,11 +158,7 @@ impl StarTree {
     ) -> Result<(u32, f64), Refusal> {
         let mut near_refusal = None;
         for candidate in candidates {
-            let report = prover.edge_from(
-                Some(candidate.node),
-                log.node(candidate.node as usize),
-                q_new,
-            );
+            let report = prover.edge_from(log, candidate.node, q_new);
             match Refusal::of(&report.verdict) {
                 None => return Ok((candidate.node, candidate.cost)),
                 Some(refusal) if candidate.node == near => near_refusal = Some(refusal),
@@ -190,9 +186,7 @@ impl StarTree {
             }
             let through = new_cost + candidate.distance;
             if through + 1e-12 < self.cost[id as usize]
-                && prover
-                    .edge_from(Some(new), log.node(new as usize), log.node(id as usize))
-                    .is_free()
+                && prover.edge_from(log, new, log.node(id as usize)).is_free()
             {
                 let old = self.parents[id as usize];
                 self.children[old as usize].retain(|c| *c != id);
@@ -353,7 +347,7 @@ pub fn rrt_star(
             };
         let new = tree.insert(&mut run.log, &q_new, parent, new_cost);
         // choose_parent's last edge was the free one that ends at q_new.
-        run.prover.keep_end(new);
+        run.prover.keep_end(&run.log, new);
         tree.rewire(&mut run.prover, &mut run.log, new, &candidates);
         let best = tree.cost[goal_node as usize];
         if cost_history.last().is_none_or(|(_, c)| best < *c - 1e-12) {

@@ -202,7 +202,7 @@ pub fn faded_alpha(age: u32, span: u32) -> f32 {
 }
 
 /// One segment per non-root node, from its parent to it, coloured by the node's iteration
-/// through [`tree_colour`] (earliest dark violet, latest yellow) so growth reads at a glance;
+/// through [`tree_colour`] (earliest violet, latest yellow) so growth reads at a glance;
 /// with `fade_at` (the current iteration) older edges are also more transparent
 /// ([`faded_alpha`]).
 ///

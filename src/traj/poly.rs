@@ -21,7 +21,7 @@ const SAMPLE_CHUNK: usize = 512;
 const BOUND_PIECES: usize = 16;
 
 /// The state of all joints at one time.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Sample {
     /// Time, s.
     pub t: f64,
@@ -263,8 +263,14 @@ impl PiecewisePoly {
         // result); within one the times increase, so the piece is found by walking on from
         // the chunk's first, not by a search each time.
         let last = self.durations.len() - 1;
-        let mut samples = Vec::with_capacity(times.len());
-        samples.resize_with(times.len(), Sample::default);
+        let mut samples = Vec::new();
+        samples.resize_with(times.len(), || Sample {
+            t: 0.0,
+            q: Vec::new(),
+            qd: Vec::new(),
+            qdd: Vec::new(),
+            jerk: Vec::new(),
+        });
         samples
             .par_chunks_mut(SAMPLE_CHUNK)
             .zip(times.par_chunks(SAMPLE_CHUNK))

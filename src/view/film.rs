@@ -40,15 +40,15 @@ pub enum FilmError {
 
 impl Film {
     /// The GIF of `timeline` in `scene` seen by the default camera, the arm at the scene's
-    /// start where a moment does not place it; with `goal`, ghosts of the start and the goal
-    /// stand in every frame, as in the window's replay. `progress(done, total)` follows each
-    /// frame.
+    /// start where a moment does not place it; with `ghosts`, the start's ghost (and the
+    /// goal's, where known) stand in every frame, as in the window's replay.
+    /// `progress(done, total)` follows each frame.
     pub fn gif(
         &self,
         headless: &mut Headless,
         scene: &Scene,
         timeline: &Timeline,
-        goal: Option<&[f64]>,
+        ghosts: Option<EndGhosts>,
         mut progress: impl FnMut(usize, usize),
     ) -> Result<Vec<u8>, FilmError> {
         let moments = timeline.moments(self.play, self.frames);
@@ -61,8 +61,10 @@ impl Film {
         encoder.set_repeat(Repeat::Infinite)?;
         let delay = Delay::from_saturating_duration(Duration::from_secs_f64(1.0 / self.fps));
         let world = scene.collision_world();
+        // The ghosts stand still: posed once for every frame.
+        let ghosts = ghosts.map_or(Vec::new(), |ends| end_ghosts(scene, &world, ends));
         for (done, moment) in moments.iter().enumerate() {
-            let frame = film_frame(scene, &world, timeline, *moment, goal);
+            let frame = film_frame(scene, &world, timeline, *moment, &ghosts);
             let image = headless.render_png(&frame, self.width, self.height)?;
             encoder.encode_frame(Frame::from_parts(image, 0, 0, delay))?;
             progress(done + 1, moments.len());
@@ -72,20 +74,33 @@ impl Film {
     }
 }
 
-/// One frame of a film: `moment` of `timeline`, with start and goal ghosts where `goal` is
-/// given.
+/// The plan's ends a film shows as ghosts: the scene's start, and the goal where known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndGhosts<'g> {
+    pub goal: Option<&'g [f64]>,
+}
+
+/// The start and goal ghosts' cylinders.
+pub fn end_ghosts(
+    scene: &Scene,
+    world: &CollisionWorld,
+    ends: EndGhosts,
+) -> Vec<render::CylinderInstance> {
+    let mut poses = vec![(scene.start.as_slice(), START_GHOST)];
+    poses.extend(ends.goal.map(|goal| (goal, GOAL_GHOST)));
+    ghost_cylinders(world, &poses)
+}
+
+/// One frame of a film: `moment` of `timeline`, and `ghosts` beside the arm.
 pub fn film_frame(
     scene: &Scene,
     world: &CollisionWorld,
     timeline: &Timeline,
     moment: Moment,
-    goal: Option<&[f64]>,
+    ghosts: &[render::CylinderInstance],
 ) -> render::Frame {
     let shown = timeline.show(moment, &scene.start);
     let mut frame = build_frame(&shown.in_scene(scene, world, default_camera()));
-    if let Some(goal) = goal {
-        let ends = [(scene.start.as_slice(), START_GHOST), (goal, GOAL_GHOST)];
-        frame.cylinders.extend(ghost_cylinders(world, &ends));
-    }
+    frame.cylinders.extend_from_slice(ghosts);
     frame
 }

@@ -427,8 +427,12 @@ fn a_film_frame_stands_start_and_goal_ghosts_beside_the_arm_when_asked() {
     let world = scene.collision_world();
     let timeline = timeline();
     let moment = Moment::Trajectory(0.5);
-    let plain = film_frame(scene, &world, &timeline, moment, None);
-    let with = film_frame(scene, &world, &timeline, moment, Some(&planned.goal));
+    let plain = film_frame(scene, &world, &timeline, moment, &[]);
+    let ends = EndGhosts {
+        goal: Some(&planned.goal),
+    };
+    let ghosts = end_ghosts(scene, &world, ends);
+    let with = film_frame(scene, &world, &timeline, moment, &ghosts);
     let moving = scene
         .robot
         .cylinders
@@ -436,6 +440,12 @@ fn a_film_frame_stands_start_and_goal_ghosts_beside_the_arm_when_asked() {
         .filter(|c| c.frame != 0)
         .count();
     assert_eq!(with.cylinders.len(), plain.cylinders.len() + 2 * moving);
+    let start_only = end_ghosts(scene, &world, EndGhosts { goal: None });
+    assert_eq!(
+        start_only.len(),
+        moving,
+        "without a goal, the start's ghost alone"
+    );
     assert_eq!(with.cylinders[..plain.cylinders.len()], plain.cylinders[..]);
     let ghosts = &with.cylinders[plain.cylinders.len()..];
     assert!(ghosts[..moving].iter().all(|c| c.color == START_GHOST));

@@ -86,7 +86,7 @@ pub enum Extension {
     /// It added node `.0`: the arm is drawn there.
     Added(usize),
     /// `cylinder` hit something on the way to `target`, at `hit` (the colliding configuration
-    /// the proof found): the arm is drawn there.
+    /// the proof found, rebuilt from the log's f32 values): the arm is drawn there.
     Blocked {
         target: Vec<f64>,
         hit: Vec<f64>,

@@ -12,7 +12,7 @@ use egui::{DragValue, ProgressBar, Ui};
 use crate::app::files::write_atomically;
 use crate::app::state::PlanView;
 use crate::render::Headless;
-use crate::view::{Film, Play, Timeline};
+use crate::view::{EndGhosts, Film, Play, Timeline};
 
 /// The window's films: the size of `armviz film`'s default, at its frame rate.
 const WIDTH: u32 = 480;
@@ -118,8 +118,10 @@ impl FilmExport {
                 let gif = Headless::new()
                     .map_err(|e| e.to_string())
                     .and_then(|mut headless| {
-                        let goal = ghosts.then_some(planned.goal.as_slice());
-                        film.gif(&mut headless, &scene, &timeline, goal, |done, _| {
+                        let ends = ghosts.then_some(EndGhosts {
+                            goal: Some(&planned.goal),
+                        });
+                        film.gif(&mut headless, &scene, &timeline, ends, |done, _| {
                             counter.store(done, Ordering::Relaxed);
                             ctx.request_repaint();
                         })

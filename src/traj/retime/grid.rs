@@ -144,8 +144,8 @@ impl Grid {
     }
 }
 
-/// Coefficient buffers one thread reuses from interval to interval instead of three
-/// allocations per joint and interval.
+/// Coefficient buffers one thread reuses from interval to interval, instead of two
+/// allocations per joint and one per interval.
 #[derive(Default)]
 struct Polynomials {
     local: Vec<f64>,
