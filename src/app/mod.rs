@@ -37,9 +37,7 @@ use worker::{Job, Worker};
 
 use crate::render::{Frame, OrbitCamera};
 use crate::scene::Scene;
-use crate::view::{
-    GOAL_GHOST, START_GHOST, SceneView, TreeDisplay, build_frame, default_camera, ghost_cylinders,
-};
+use crate::view::{EndGhosts, SceneView, TreeDisplay, build_frame, default_camera};
 
 /// What `run` prints when there is no display to open a window on.
 pub const NO_DISPLAY: &str =
@@ -470,13 +468,11 @@ impl ArmvizApp {
             && self.ik.replay_ghosts
             && self.replay.mode != Mode::Pose
         {
-            let mut ends = vec![(plan.scene.start.as_slice(), START_GHOST)];
-            if let Some(goal) = &plan.goal {
-                ends.push((goal.as_slice(), GOAL_GHOST));
-            }
-            frame
-                .cylinders
-                .extend(ghost_cylinders(&self.model.world, &ends));
+            let ends = EndGhosts {
+                start: &plan.scene.start,
+                goal: plan.goal.as_deref(),
+            };
+            frame.cylinders.extend(ends.cylinders(&self.model.world));
         }
         frame
     }

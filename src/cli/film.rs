@@ -72,6 +72,7 @@ pub fn film(args: &FilmArgs) -> Result<(), CliError> {
         fps: args.fps,
     };
     let ghosts = EndGhosts {
+        start: &scene.start,
         goal: Some(&planned.goal),
     };
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("film: {e}")))?;

@@ -88,16 +88,19 @@ impl ConfigMargins {
     fn radius(&self, scratch: &EdgeScratch, need: f64) -> f64 {
         debug_assert_eq!(self.cylinders.len(), scratch.weights.len());
         debug_assert_eq!(self.pairs.len(), scratch.pair_weights.len());
-        let per = |margins: &[f64], weights: &[f64]| {
-            margins
-                .iter()
-                .zip(weights)
-                .map(|(m, w)| if *w > 0.0 { m / w } else { f64::INFINITY })
-                .fold(f64::INFINITY, f64::min)
-        };
-        need.min(per(&self.cylinders, &scratch.weights))
-            .min(per(&self.pairs, &scratch.pair_weights))
+        let radius = radius_within(&self.cylinders, &scratch.weights, need);
+        radius_within(&self.pairs, &scratch.pair_weights, radius)
     }
+}
+
+/// The smallest margin over weight (a weight of 0 does not bound it), at most `limit`: the
+/// free radius the module comment derives.
+fn radius_within(margins: &[f64], weights: &[f64], limit: f64) -> f64 {
+    margins
+        .iter()
+        .zip(weights)
+        .map(|(m, w)| if *w > 0.0 { m / w } else { f64::INFINITY })
+        .fold(limit, f64::min)
 }
 
 /// Reusable buffers for edge proofs, one per thread.
@@ -326,12 +329,7 @@ impl CollisionWorld {
         if let Some(contact) = worst.filter(|w| self.margin(w) < 0.0) {
             return Err(contact);
         }
-        let mut radius = scratch
-            .margins
-            .iter()
-            .zip(&scratch.weights)
-            .map(|(m, w)| if *w > 0.0 { m / w } else { f64::INFINITY })
-            .fold(need, f64::min);
+        let mut radius = radius_within(&scratch.margins, &scratch.weights, need);
         scratch.spheres.clear();
         scratch
             .spheres

@@ -6,7 +6,7 @@ use std::time::Duration;
 use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame};
 
-use super::ghosts::{GOAL_GHOST, START_GHOST, ghost_cylinders};
+use super::ghosts::EndGhosts;
 use super::timeline::{Moment, Play, Timeline};
 use super::{build_frame, default_camera};
 use crate::collision::CollisionWorld;
@@ -40,8 +40,8 @@ pub enum FilmError {
 
 impl Film {
     /// The GIF of `timeline` in `scene` seen by the default camera, the arm at the scene's
-    /// start where a moment does not place it; with `ghosts`, the start's ghost (and the
-    /// goal's, where known) stand in every frame, as in the window's replay.
+    /// start where a moment does not place it; `ghosts`, where given, stand in every frame, as
+    /// in the window's replay.
     /// `progress(done, total)` follows each frame.
     pub fn gif(
         &self,
@@ -62,7 +62,7 @@ impl Film {
         let delay = Delay::from_saturating_duration(Duration::from_secs_f64(1.0 / self.fps));
         let world = scene.collision_world();
         // The ghosts stand still: posed once for every frame.
-        let ghosts = ghosts.map_or(Vec::new(), |ends| end_ghosts(scene, &world, ends));
+        let ghosts = ghosts.map_or(Vec::new(), |ends| ends.cylinders(&world));
         for (done, moment) in moments.iter().enumerate() {
             let frame = film_frame(scene, &world, timeline, *moment, &ghosts);
             let image = headless.render_png(&frame, self.width, self.height)?;
@@ -72,23 +72,6 @@ impl Film {
         drop(encoder);
         Ok(gif)
     }
-}
-
-/// The plan's ends a film shows as ghosts: the scene's start, and the goal where known.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EndGhosts<'g> {
-    pub goal: Option<&'g [f64]>,
-}
-
-/// The start and goal ghosts' cylinders.
-pub fn end_ghosts(
-    scene: &Scene,
-    world: &CollisionWorld,
-    ends: EndGhosts,
-) -> Vec<render::CylinderInstance> {
-    let mut poses = vec![(scene.start.as_slice(), START_GHOST)];
-    poses.extend(ends.goal.map(|goal| (goal, GOAL_GHOST)));
-    ghost_cylinders(world, &poses)
 }
 
 /// One frame of a film: `moment` of `timeline`, and `ghosts` beside the arm.

@@ -51,6 +51,22 @@ pub fn ghost_cylinders(world: &CollisionWorld, ghosts: &[(&[f64], Rgba)]) -> Vec
     out
 }
 
+/// A plan's ends as the replay and films show them: the start's ghost, and the goal's where
+/// known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndGhosts<'g> {
+    pub start: &'g [f64],
+    pub goal: Option<&'g [f64]>,
+}
+
+impl EndGhosts<'_> {
+    pub fn cylinders(&self, world: &CollisionWorld) -> Vec<CylinderInstance> {
+        let mut poses = vec![(self.start, START_GHOST)];
+        poses.extend(self.goal.map(|goal| (goal, GOAL_GHOST)));
+        ghost_cylinders(world, &poses)
+    }
+}
+
 /// One IK solution of the scene's goal pose and its collision state.
 #[derive(Debug, Clone)]
 pub struct IkSolution {

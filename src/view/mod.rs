@@ -25,9 +25,9 @@ mod tests;
 pub use cspace::{CSpaceSlice, MAX_SLICE_SIZE, SlicePlane, most_moved_joints};
 pub use cspace_overlay::{SliceEdge, SliceMarks, SliceOverlay, UnitPoint};
 pub use draw::{SceneView, build_frame};
-pub use film::{EndGhosts, Film, FilmError, end_ghosts, film_frame};
+pub use film::{Film, FilmError, film_frame};
 pub use ghosts::{
-    COLLIDING_GHOST, FREE_GHOST, GOAL_GHOST, IkSolution, START_GHOST, ghost_cylinders,
+    COLLIDING_GHOST, EndGhosts, FREE_GHOST, GOAL_GHOST, IkSolution, START_GHOST, ghost_cylinders,
     goal_solutions, solution_ghosts,
 };
 pub use timeline::{Moment, Play, Shown, TRAIL_POINTS, Timeline, Traces, trail};

@@ -295,12 +295,7 @@ fn ghosts_are_translucent_arms_one_per_solution_coloured_by_collision() {
         solutions.iter().map(|s| &s.q).collect::<Vec<_>>(),
         expected.iter().collect::<Vec<_>>()
     );
-    let moving = scene
-        .robot
-        .cylinders
-        .iter()
-        .filter(|c| c.frame != 0)
-        .count();
+    let moving = moving_cylinders(&scene.robot);
     let ghosts = solution_ghosts(&world, &solutions, None);
     assert_eq!(
         ghosts.len(),
@@ -429,18 +424,14 @@ fn a_film_frame_stands_start_and_goal_ghosts_beside_the_arm_when_asked() {
     let moment = Moment::Trajectory(0.5);
     let plain = film_frame(scene, &world, &timeline, moment, &[]);
     let ends = EndGhosts {
+        start: &scene.start,
         goal: Some(&planned.goal),
     };
-    let ghosts = end_ghosts(scene, &world, ends);
+    let ghosts = ends.cylinders(&world);
     let with = film_frame(scene, &world, &timeline, moment, &ghosts);
-    let moving = scene
-        .robot
-        .cylinders
-        .iter()
-        .filter(|c| c.frame != 0)
-        .count();
+    let moving = moving_cylinders(&scene.robot);
     assert_eq!(with.cylinders.len(), plain.cylinders.len() + 2 * moving);
-    let start_only = end_ghosts(scene, &world, EndGhosts { goal: None });
+    let start_only = EndGhosts { goal: None, ..ends }.cylinders(&world);
     assert_eq!(
         start_only.len(),
         moving,
@@ -450,4 +441,9 @@ fn a_film_frame_stands_start_and_goal_ghosts_beside_the_arm_when_asked() {
     let ghosts = &with.cylinders[plain.cylinders.len()..];
     assert!(ghosts[..moving].iter().all(|c| c.color == START_GHOST));
     assert!(ghosts[moving..].iter().all(|c| c.color == GOAL_GHOST));
+}
+
+/// The robot's cylinders that joints move (ghosts leave out the base's).
+fn moving_cylinders(robot: &crate::robot::Robot) -> usize {
+    robot.cylinders.iter().filter(|c| c.frame != 0).count()
 }

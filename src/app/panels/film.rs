@@ -119,6 +119,7 @@ impl FilmExport {
                     .map_err(|e| e.to_string())
                     .and_then(|mut headless| {
                         let ends = ghosts.then_some(EndGhosts {
+                            start: &scene.start,
                             goal: Some(&planned.goal),
                         });
                         film.gif(&mut headless, &scene, &timeline, ends, |done, _| {
