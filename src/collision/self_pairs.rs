@@ -42,23 +42,24 @@ pub(super) struct CheckedPair {
 
 impl CheckedPair {
     /// The module comment's w_ab for joint changes (or speeds) `delta` (absolute values).
-    pub fn weight(&self, delta: &[f64]) -> f64 {
+    ///
+    /// One pass back for the upper sums of every split and one forward for the lower: the
+    /// minimum over splits summed split by split was a fifteenth of a search's time (it runs
+    /// for every pair of every edge). `suffix` is a buffer.
+    pub fn weight(&self, delta: &[f64], suffix: &mut Vec<f64>) -> f64 {
         let moving = &delta[self.first_joint..self.first_joint + self.upper_radius.len()];
-        (0..=moving.len())
-            .map(|split| {
-                let by_lower: f64 = moving[..split]
-                    .iter()
-                    .zip(&self.lower_radius)
-                    .map(|(v, r)| v * r)
-                    .sum();
-                let by_upper: f64 = moving[split..]
-                    .iter()
-                    .zip(&self.upper_radius[split..])
-                    .map(|(v, r)| v * r)
-                    .sum();
-                by_lower + by_upper
-            })
-            .fold(f64::INFINITY, f64::min)
+        suffix.clear();
+        suffix.resize(moving.len() + 1, 0.0);
+        for i in (0..moving.len()).rev() {
+            suffix[i] = moving[i] * self.upper_radius[i] + suffix[i + 1];
+        }
+        let mut by_lower = 0.0;
+        let mut least = suffix[0];
+        for (i, (v, r)) in moving.iter().zip(&self.lower_radius).enumerate() {
+            by_lower += v * r;
+            least = least.min(by_lower + suffix[i + 1]);
+        }
+        least
     }
 }
 

@@ -154,7 +154,7 @@ impl CollisionWorld {
     /// order) changes when joint j changes by at most `joint_rates[j]` per unit: the bound
     /// the edge proofs divide that pair's margin by (derived in `self_pairs`).
     pub fn self_pair_rate(&self, index: usize, joint_rates: &[f64]) -> f64 {
-        self.pairs[index].weight(joint_rates)
+        self.pairs[index].weight(joint_rates, &mut Vec::new())
     }
 
     /// Bound on the distance of cylinder k from joint j's axis (see the field's comment).
