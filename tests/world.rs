@@ -672,3 +672,44 @@ fn every_shipped_plan_and_trajectory_is_clear_of_floor_column_and_arm() {
     }
     assert!(checked > 100_000, "{checked} configurations checked");
 }
+
+/// The base column's nearest ball is found once per obstacle set: a ball within the clearance
+/// of it blocks every configuration and edge, and the same world with the ball moved away
+/// frees them.
+#[test]
+fn a_ball_at_the_column_blocks_everything_until_it_moves() {
+    let q0 = [0.0; 6];
+    let q1 = [0.3, -0.2, 0.1, 0.2, 0.3, 0.1];
+    // 5 mm from the column's mantle at mid-height, inside the 10 mm clearance.
+    let touching = Ball {
+        center: [0.0, 0.11, 0.2],
+        radius: 0.005,
+    };
+    let world = physical(puma(), &[touching]);
+    let mut scratch = Scratch::default();
+    let mut edge = EdgeScratch::default();
+    for q in [q0, q1] {
+        assert!(!world.is_free(&q, &mut scratch));
+        let mut margins = vec![0.0; 9];
+        let worst = world.cylinder_margins(&q, &mut scratch, &mut margins);
+        assert!((margins[COLUMN_INDEX] - (0.005 - CLEARANCE)).abs() < 1e-12);
+        assert!(matches!(worst, Some(Contact::Obstacle(p)) if p.cylinder == COLUMN_INDEX));
+    }
+    match world.prove_edge(&q0, &q1, &mut edge).verdict {
+        EdgeVerdict::Collides { s, contact } => {
+            assert_eq!(s, 0.0);
+            assert_eq!(contact.cylinder(), COLUMN_INDEX);
+        }
+        verdict => panic!("{verdict:?}"),
+    }
+    let moved = Ball {
+        center: [0.0, 0.13, 0.2],
+        ..touching
+    };
+    let freed = world.with_obstacles(balls(&[moved]), &[]);
+    assert!(freed.is_free(&q0, &mut scratch) && freed.is_free(&q1, &mut scratch));
+    assert!(freed.prove_edge(&q0, &q1, &mut edge).is_free());
+    // And the touching ball left out of the checks (a touched target) frees them too.
+    let ignored = world.with_obstacles(balls(&[touching]), &[0]);
+    assert!(ignored.prove_edge(&q0, &q1, &mut edge).is_free());
+}

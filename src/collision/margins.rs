@@ -39,21 +39,31 @@ impl CollisionWorld {
         let clearance = self.clearance();
         let floor = self.options().floor;
         let cylinders = self.pose_cylinders(q, scratch);
-        let static_free = cylinders.iter().zip(self.slots()).all(|(cylinder, slot)| {
-            if let Some(z) = floor
-                && !slot.is_static()
-                && cylinder_floor_height(cylinder, z) < clearance
-            {
-                return false;
-            }
-            let (centre, reach) = cylinder.bounding_sphere();
-            self.active_obstacles().all(|(_, obstacle)| {
-                let (c, r) = obstacle.bounding_sphere();
-                let bound = reach + r + clearance;
-                (c - centre).norm_squared() >= bound * bound
-                    || cylinder_obstacle_distance(cylinder, obstacle) >= clearance
-            })
-        });
+        let static_free =
+            cylinders
+                .iter()
+                .zip(self.slots())
+                .enumerate()
+                .all(|(k, (cylinder, slot))| {
+                    if let Some(z) = floor
+                        && !slot.is_static()
+                        && cylinder_floor_height(cylinder, z) < clearance
+                    {
+                        return false;
+                    }
+                    if slot.is_static() {
+                        return self
+                            .static_nearest(k)
+                            .is_none_or(|p| p.distance >= clearance);
+                    }
+                    let (centre, reach) = cylinder.bounding_sphere();
+                    self.active_obstacles().all(|(_, obstacle)| {
+                        let (c, r) = obstacle.bounding_sphere();
+                        let bound = reach + r + clearance;
+                        (c - centre).norm_squared() >= bound * bound
+                            || cylinder_obstacle_distance(cylinder, obstacle) >= clearance
+                    })
+                });
         static_free
             && self.pairs().iter().all(|pair| {
                 let [a, b] = pair.cylinders;
@@ -89,9 +99,13 @@ impl CollisionWorld {
             .enumerate()
         {
             let limit = enough(k);
-            let mut contact = self
-                .nearest_obstacle(k, cylinder, limit)
-                .map(Contact::Obstacle);
+            // A base cylinder is where it was when the world found its nearest obstacle.
+            let nearest = if slot.is_static() {
+                self.static_nearest(k).filter(|pair| pair.distance < limit)
+            } else {
+                self.nearest_obstacle(k, cylinder, limit)
+            };
+            let mut contact = nearest.map(Contact::Obstacle);
             let mut least = contact.map_or(limit - clearance, |c| c.distance() - clearance);
             if let Some(z) = floor
                 && !slot.is_static()
@@ -118,7 +132,7 @@ impl CollisionWorld {
     /// The exact nearest active obstacle of cylinder `k` nearer than `limit`. Obstacles whose
     /// bounding spheres are already farther than the best so far (or the limit) are skipped
     /// without the exact distance.
-    fn nearest_obstacle(
+    pub(super) fn nearest_obstacle(
         &self,
         k: usize,
         cylinder: &PosedCylinder,

@@ -3,6 +3,7 @@
 
 use nalgebra::Point3;
 
+use super::contact::PairDistance;
 use super::self_pairs::{self, CheckedPair, axis_frame, chain_length, reach};
 use super::shapes::{Ball, Obstacle, PosedCylinder};
 use crate::robot::{Pose, Robot};
@@ -66,6 +67,9 @@ pub struct CollisionWorld {
     /// The obstacles that are checked (the touched target is left out) with their indices
     /// into `obstacles`: copies side by side, so the hot loops read them without indirection.
     active: Vec<(usize, Obstacle)>,
+    /// Per cylinder on the base (which no joint moves), its nearest active obstacle, found
+    /// once; `None` for the others or without obstacles.
+    static_nearest: Vec<Option<PairDistance>>,
     clearance: f64,
     /// `motion_radius[k][j]`: bound on how far any point of cylinder k can be from joint j's
     /// axis, for every configuration. A joint change dq moves it at most |dq| times that.
@@ -93,7 +97,8 @@ impl CollisionWorld {
             .collect();
         let active = active_obstacles(&obstacles, ignored);
         let motion_radius = slots.iter().map(|s| motion_radii(&robot, s)).collect();
-        Self {
+        let mut world = Self {
+            static_nearest: Vec::new(),
             twists: robot.twist_sin_cos(),
             robot,
             slots,
@@ -104,7 +109,9 @@ impl CollisionWorld {
             options: WorldOptions::BALLS_ONLY,
             allowed: Vec::new(),
             pairs: Vec::new(),
-        }
+        };
+        world.static_nearest = world.nearest_to_static();
+        world
     }
 
     /// The same world with the floor and self-collision set by `options`.
@@ -164,11 +171,29 @@ impl CollisionWorld {
 
     /// The same world with another obstacle set (the indices of `ignored` refer to it).
     pub fn with_obstacles(&self, obstacles: Vec<Obstacle>, ignored: &[usize]) -> Self {
-        Self {
+        let mut world = Self {
             active: active_obstacles(&obstacles, ignored),
             obstacles,
             ..self.clone()
-        }
+        };
+        world.static_nearest = world.nearest_to_static();
+        world
+    }
+
+    /// [`Self::static_nearest`] of the current obstacles.
+    fn nearest_to_static(&self) -> Vec<Option<PairDistance>> {
+        let mut scratch = Scratch::default();
+        let cylinders = self.pose_cylinders(&vec![0.0; self.robot.dof()], &mut scratch);
+        cylinders
+            .iter()
+            .zip(&self.slots)
+            .enumerate()
+            .map(|(k, (cylinder, slot))| {
+                slot.is_static()
+                    .then(|| self.nearest_obstacle(k, cylinder, f64::INFINITY))
+                    .flatten()
+            })
+            .collect()
     }
 
     pub(super) fn slots(&self) -> &[CylinderSlot] {
@@ -177,6 +202,11 @@ impl CollisionWorld {
 
     pub(super) fn active_obstacles(&self) -> impl Iterator<Item = (usize, &Obstacle)> + '_ {
         self.active.iter().map(|(j, obstacle)| (*j, obstacle))
+    }
+
+    /// Cylinder k's nearest active obstacle if it is on the base (see the field).
+    pub(super) fn static_nearest(&self, k: usize) -> Option<PairDistance> {
+        self.static_nearest[k]
     }
 
     pub(super) fn pairs(&self) -> &[CheckedPair] {
