@@ -713,3 +713,35 @@ fn a_ball_at_the_column_blocks_everything_until_it_moves() {
     let ignored = world.with_obstacles(balls(&[touching]), &[0]);
     assert!(ignored.prove_edge(&q0, &q1, &mut edge).is_free());
 }
+
+/// A joint housing on its frame's z (modified DH) turns about its own axis with that frame's
+/// joint: the solid does not move, so that joint gets no motion radius, and indeed no distance
+/// of it changes when only that joint moves. The upper arm (on frame 2's x) does move.
+#[test]
+fn housings_do_not_move_with_the_joint_that_turns_them_about_their_axis() {
+    let robot = puma();
+    let world = physical(robot.clone(), &[]);
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let balls = random_balls(8, &mut rng);
+    let housings: Vec<usize> = (0..COLUMN_INDEX)
+        .filter(|&k| robot.cylinders[k].axis == Axis::Z)
+        .collect();
+    assert_eq!(housings, [0, 1, 3, 5, 6, 7]);
+    for &k in &housings {
+        let turning = robot.cylinders[k].frame - 1;
+        assert_eq!(world.motion_radius(k, turning), 0.0, "cylinder {k}");
+        assert!(turning == 0 || world.motion_radius(k, turning - 1) > 0.0);
+        for _ in 0..50 {
+            let q = random_q(&mut rng);
+            let mut turned = q.clone();
+            turned[turning] += rng.random_range(-PI..PI);
+            let (before, after) = (solids(&robot, &q)[k], solids(&robot, &turned)[k]);
+            for ball in &balls {
+                let change = common::solid_ball_distance(&before, ball)
+                    - common::solid_ball_distance(&after, ball);
+                assert!(change.abs() < 1e-9, "cylinder {k}: {change}");
+            }
+        }
+    }
+    assert!(world.motion_radius(2, 1) > 0.0);
+}

@@ -6,7 +6,7 @@ use nalgebra::Point3;
 use super::contact::PairDistance;
 use super::self_pairs::{self, CheckedPair, axis_frame, chain_length, reach};
 use super::shapes::{Ball, Obstacle, PosedCylinder};
-use crate::robot::{Pose, Robot};
+use crate::robot::{Axis, Convention, Pose, Robot};
 
 /// What besides the obstacles the robot must keep the clearance from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -246,12 +246,20 @@ fn active_obstacles(obstacles: &[Obstacle], ignored: &[usize]) -> Vec<(usize, Ob
 /// Upper bounds, per joint, on the distance from the joint's axis to any point of the
 /// cylinder, valid for every configuration: the chain's translation lengths from the axis
 /// point to the cylinder's frame plus the cylinder's reach from that frame's origin. Joints
-/// that do not move the cylinder's frame get 0.
+/// that do not move the cylinder as a solid get 0: those past its frame, and in modified DH
+/// the joint that turns its frame about the frame's z when the cylinder lies on that z (a
+/// joint housing turning about its own axis). Distances depend only on the solid, so that
+/// joint changes none of them.
 fn motion_radii(robot: &Robot, slot: &CylinderSlot) -> Vec<f64> {
     let reach = reach(slot.from, slot.from + slot.length, slot.radius);
+    let turns_about_own_axis = |joint: usize| {
+        robot.convention == Convention::Modified
+            && axis_frame(robot.convention, joint) == slot.frame
+            && slot.axis == Axis::Z.index()
+    };
     (0..robot.dof())
         .map(|joint| {
-            if joint >= slot.frame {
+            if joint >= slot.frame || turns_about_own_axis(joint) {
                 return 0.0;
             }
             chain_length(robot, axis_frame(robot.convention, joint), slot.frame) + reach
