@@ -16,7 +16,9 @@
 //! so for a change Δq along a straight edge, with
 //!   Ra_j ≥ dist(points of a, axis of joint j) = (chain lengths from frame fa to the frame
 //!          whose origin lies on axis j) + a's reach from its frame origin, and
-//!   Rb_j ≥ dist(points of b, axis of joint j) (the world's per-cylinder motion radius),
+//!   Rb_j ≥ dist(points of b, axis of joint j) (the world's per-cylinder motion radius; 0
+//!          for the joint that turns b about its own axis, which leaves the solid in place,
+//!          and distances depend on solids only),
 //! the pair's distance moves by at most
 //!   w_ab = min over m in [fa, fb] of Σ_{j in [fa, m)} |Δq_j| Ra_j + Σ_{j in [m, fb)} |Δq_j| Rb_j
 //! per unit of edge parameter. Joints below fa move both together and do not count. The

@@ -72,7 +72,9 @@ pub struct CollisionWorld {
     static_nearest: Vec<Option<PairDistance>>,
     clearance: f64,
     /// `motion_radius[k][j]`: bound on how far any point of cylinder k can be from joint j's
-    /// axis, for every configuration. A joint change dq moves it at most |dq| times that.
+    /// axis, for every configuration, so a change dq of joint j moves the solid (as a set) by
+    /// at most |dq| times that; 0 where joint j does not move the solid (see `motion_radii`:
+    /// a housing's points turn about its own axis, the solid stays).
     motion_radius: Vec<Vec<f64>>,
     options: WorldOptions,
     /// The robot's pairs that are not checked (derived or from the robot file).
@@ -164,7 +166,9 @@ impl CollisionWorld {
         self.pairs[index].weight(joint_rates, &mut Vec::new())
     }
 
-    /// Bound on the distance of cylinder k from joint j's axis (see the field's comment).
+    /// Bound on how far cylinder k (the solid) moves per radian of joint j: the distance of
+    /// its points from the joint's axis, or 0 where the joint leaves the solid in place (see
+    /// the field's comment). A bound on the motion of solids, not of every point.
     pub fn motion_radius(&self, cylinder: usize, joint: usize) -> f64 {
         self.motion_radius[cylinder][joint]
     }
