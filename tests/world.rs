@@ -722,7 +722,7 @@ fn housings_do_not_move_with_the_joint_that_turns_them_about_their_axis() {
     let robot = puma();
     let world = physical(robot.clone(), &[]);
     let mut rng = ChaCha8Rng::seed_from_u64(21);
-    let balls = random_balls(8, &mut rng);
+    let obstacles = random_balls(8, &mut rng);
     let housings: Vec<usize> = (0..COLUMN_INDEX)
         .filter(|&k| robot.cylinders[k].axis == Axis::Z)
         .collect();
@@ -736,7 +736,7 @@ fn housings_do_not_move_with_the_joint_that_turns_them_about_their_axis() {
             let mut turned = q.clone();
             turned[turning] += rng.random_range(-PI..PI);
             let (before, after) = (solids(&robot, &q)[k], solids(&robot, &turned)[k]);
-            for ball in &balls {
+            for ball in &obstacles {
                 let change = common::solid_ball_distance(&before, ball)
                     - common::solid_ball_distance(&after, ball);
                 assert!(change.abs() < 1e-9, "cylinder {k}: {change}");
@@ -744,4 +744,33 @@ fn housings_do_not_move_with_the_joint_that_turns_them_about_their_axis() {
         }
     }
     assert!(world.motion_radius(2, 1) > 0.0);
+
+    // The housing on the first joint's axis moves with no joint at all: its nearest ball is
+    // found once per obstacle set, and its margin is the true one at every configuration.
+    assert!((0..6).all(|j| world.motion_radius(0, j) == 0.0));
+    let near_shoulder = Ball {
+        center: [0.0, 0.16, 0.62],
+        radius: 0.005,
+    };
+    let mut scratch = Scratch::default();
+    let mut margins = vec![0.0; 9];
+    for ball in [
+        near_shoulder,
+        Ball {
+            center: [0.1, 0.2, 0.6],
+            ..near_shoulder
+        },
+    ] {
+        let world = world.with_obstacles(balls(&[ball]), &[]);
+        for _ in 0..50 {
+            let q = random_q(&mut rng);
+            world.cylinder_margins(&q, &mut scratch, &mut margins);
+            let want = common::solid_ball_distance(&solids(&robot, &q)[0], &ball) - CLEARANCE;
+            assert!(
+                (margins[0] - want).abs() < 1e-12,
+                "{} vs {want}",
+                margins[0]
+            );
+        }
+    }
 }

@@ -51,10 +51,8 @@ impl CollisionWorld {
                     {
                         return false;
                     }
-                    if slot.is_static() {
-                        return self
-                            .static_nearest(k)
-                            .is_none_or(|p| p.distance >= clearance);
+                    if let Some(fixed) = self.fixed_nearest(k) {
+                        return fixed.is_none_or(|p| p.distance >= clearance);
                     }
                     let (centre, reach) = cylinder.bounding_sphere();
                     self.active_obstacles().all(|(_, obstacle)| {
@@ -99,11 +97,11 @@ impl CollisionWorld {
             .enumerate()
         {
             let limit = enough(k);
-            // A base cylinder is where it was when the world found its nearest obstacle.
-            let nearest = if slot.is_static() {
-                self.static_nearest(k).filter(|pair| pair.distance < limit)
-            } else {
-                self.nearest_obstacle(k, cylinder, limit)
+            // A cylinder no joint moves is where it was when the world found its nearest
+            // obstacle.
+            let nearest = match self.fixed_nearest(k) {
+                Some(fixed) => fixed.filter(|pair| pair.distance < limit),
+                None => self.nearest_obstacle(k, cylinder, limit),
             };
             let mut contact = nearest.map(Contact::Obstacle);
             let mut least = contact.map_or(limit - clearance, |c| c.distance() - clearance);

@@ -67,9 +67,11 @@ pub struct CollisionWorld {
     /// The obstacles that are checked (the touched target is left out) with their indices
     /// into `obstacles`: copies side by side, so the hot loops read them without indirection.
     active: Vec<(usize, Obstacle)>,
-    /// Per cylinder on the base (which no joint moves), its nearest active obstacle, found
-    /// once; `None` for the others or without obstacles.
-    static_nearest: Vec<Option<PairDistance>>,
+    /// Per cylinder that no joint moves (all its motion radii 0: those on the base, and a
+    /// housing on the first joint's own axis, whose pose FK gives bit for bit the same at
+    /// every configuration), its nearest active obstacle, found once (`Some(None)` without
+    /// obstacles); `None` for the cylinders that move.
+    fixed_nearest: Vec<Option<Option<PairDistance>>>,
     clearance: f64,
     /// `motion_radius[k][j]`: bound on how far any point of cylinder k can be from joint j's
     /// axis, for every configuration, so a change dq of joint j moves the solid (as a set) by
@@ -100,7 +102,7 @@ impl CollisionWorld {
         let active = active_obstacles(&obstacles, ignored);
         let motion_radius = slots.iter().map(|s| motion_radii(&robot, s)).collect();
         let mut world = Self {
-            static_nearest: Vec::new(),
+            fixed_nearest: Vec::new(),
             twists: robot.twist_sin_cos(),
             robot,
             slots,
@@ -112,7 +114,7 @@ impl CollisionWorld {
             allowed: Vec::new(),
             pairs: Vec::new(),
         };
-        world.static_nearest = world.nearest_to_static();
+        world.fixed_nearest = world.nearest_to_fixed();
         world
     }
 
@@ -180,22 +182,23 @@ impl CollisionWorld {
             obstacles,
             ..self.clone()
         };
-        world.static_nearest = world.nearest_to_static();
+        world.fixed_nearest = world.nearest_to_fixed();
         world
     }
 
-    /// [`Self::static_nearest`] of the current obstacles.
-    fn nearest_to_static(&self) -> Vec<Option<PairDistance>> {
+    /// [`Self::fixed_nearest`] of the current obstacles.
+    fn nearest_to_fixed(&self) -> Vec<Option<Option<PairDistance>>> {
         let mut scratch = Scratch::default();
         let cylinders = self.pose_cylinders(&vec![0.0; self.robot.dof()], &mut scratch);
         cylinders
             .iter()
-            .zip(&self.slots)
+            .zip(&self.motion_radius)
             .enumerate()
-            .map(|(k, (cylinder, slot))| {
-                slot.is_static()
+            .map(|(k, (cylinder, radii))| {
+                radii
+                    .iter()
+                    .all(|&r| r == 0.0)
                     .then(|| self.nearest_obstacle(k, cylinder, f64::INFINITY))
-                    .flatten()
             })
             .collect()
     }
@@ -208,9 +211,9 @@ impl CollisionWorld {
         self.active.iter().map(|(j, obstacle)| (*j, obstacle))
     }
 
-    /// Cylinder k's nearest active obstacle if it is on the base (see the field).
-    pub(super) fn static_nearest(&self, k: usize) -> Option<PairDistance> {
-        self.static_nearest[k]
+    /// Cylinder k's nearest active obstacle if no joint moves it (see the field).
+    pub(super) fn fixed_nearest(&self, k: usize) -> Option<Option<PairDistance>> {
+        self.fixed_nearest[k]
     }
 
     pub(super) fn pairs(&self) -> &[CheckedPair] {
