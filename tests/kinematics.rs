@@ -62,6 +62,8 @@ fn fk_matches_an_independent_formulation_in_both_conventions() {
             // The collision checks' FK, with the twists' sines computed once, is the same.
             robot.fk_into_with_twists(&twists, &q, &mut with_twists);
             assert_eq!(with_twists, frames);
+            // One link at a time (the joint sines one by one, not in lanes) is the same too.
+            assert_eq!(robot.tool_pose(&q), frames[robot.dof() - 1]);
         }
     }
 }

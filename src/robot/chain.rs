@@ -3,6 +3,7 @@
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::trig;
 use crate::names::spelled;
 
 /// A rigid transform with a rotation matrix: cheaper to compose and apply than a quaternion.
@@ -89,17 +90,17 @@ pub fn pose_from_rpy(translation: [f64; 3], rpy: [f64; 3]) -> Pose {
 
 /// The one link transform `T(i-1,i)` at joint angle `theta` (offset already added).
 pub fn link_transform(convention: Convention, link: &Link, theta: f64) -> Pose {
-    link_transform_with_twist(convention, link, link.alpha.sin_cos(), theta)
+    link_transform_with_twist(convention, link, link.alpha.sin_cos(), trig::sin_cos(theta))
 }
 
-/// [`link_transform`] with `(sin α, cos α)` of the link's twist given.
+/// [`link_transform`] with `(sin α, cos α)` of the link's twist and `(sin θ, cos θ)` of its
+/// joint angle given.
 fn link_transform_with_twist(
     convention: Convention,
     link: &Link,
     (sa, ca): (f64, f64),
-    theta: f64,
+    (st, ct): (f64, f64),
 ) -> Pose {
-    let (st, ct) = theta.sin_cos();
     let (rotation, translation) = match convention {
         Convention::Modified => (
             Matrix3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, ca),
@@ -153,11 +154,21 @@ impl Robot {
     ) {
         debug_assert_eq!(q.len(), self.links.len());
         let mut current = self.base;
-        for (i, ((link, &qi), out)) in self.links.iter().zip(q).zip(frames.iter_mut()).enumerate() {
-            let transform =
-                link_transform_with_twist(self.convention, link, twist(i, link), qi + link.offset);
-            current *= transform;
-            *out = current;
+        let chunks = self.links.chunks(trig::LANES).zip(q.chunks(trig::LANES));
+        for (chunk, ((links, angles), out)) in
+            chunks.zip(frames.chunks_mut(trig::LANES)).enumerate()
+        {
+            let mut thetas = [0.0; trig::LANES];
+            for (theta, (link, qi)) in thetas.iter_mut().zip(links.iter().zip(angles)) {
+                *theta = qi + link.offset;
+            }
+            let (sines, cosines) = trig::sin_cos_lanes(&thetas);
+            for (lane, (link, frame)) in links.iter().zip(out).enumerate() {
+                let i = chunk * trig::LANES + lane;
+                let joint = (sines[lane], cosines[lane]);
+                current *= link_transform_with_twist(self.convention, link, twist(i, link), joint);
+                *frame = current;
+            }
         }
     }
 
