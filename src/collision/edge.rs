@@ -124,8 +124,6 @@ pub struct EdgeScratch {
     pair_weights: Vec<f64>,
     /// Per-joint bound on |dq_j| per unit of the parameter.
     joint_rates: Vec<f64>,
-    /// A buffer of the self pairs' weights.
-    suffix_sums: Vec<f64>,
     q: Vec<f64>,
     queue: VecDeque<(f64, f64, f64, f64)>,
     checks: u32,
@@ -233,10 +231,9 @@ impl CollisionWorld {
                 .sum::<f64>()
         }));
         scratch.pair_weights.clear();
-        let suffix = &mut scratch.suffix_sums;
         scratch
             .pair_weights
-            .extend(self.pairs().iter().map(|pair| pair.weight(rates, suffix)));
+            .extend(self.pairs().iter().map(|pair| pair.weight(rates)));
     }
 
     /// The cover search over `span`, with `scratch.weights` already set; `start_radius`, the

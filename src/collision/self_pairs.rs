@@ -47,13 +47,26 @@ impl CheckedPair {
     ///
     /// One pass back for the upper sums of every split and one forward for the lower: the
     /// minimum over splits summed split by split was a fifteenth of a search's time (it runs
-    /// for every pair of every edge). `suffix` is a buffer.
-    pub fn weight(&self, delta: &[f64], suffix: &mut Vec<f64>) -> f64 {
+    /// for every pair of every edge). The upper sums sit on the stack for chains of fewer than
+    /// `ON_STACK` joints.
+    pub fn weight(&self, delta: &[f64]) -> f64 {
+        const ON_STACK: usize = 16;
         let moving = &delta[self.first_joint..self.first_joint + self.upper_radius.len()];
-        suffix.clear();
-        suffix.resize(moving.len() + 1, 0.0);
+        if moving.len() < ON_STACK {
+            self.weight_with(moving, &mut [0.0; ON_STACK][..=moving.len()])
+        } else {
+            self.weight_with(moving, &mut vec![0.0; moving.len() + 1])
+        }
+    }
+
+    /// [`Self::weight`] of the moving joints' changes, with `suffix` (one longer) to hold the
+    /// upper sums.
+    fn weight_with(&self, moving: &[f64], suffix: &mut [f64]) -> f64 {
+        let mut by_upper = 0.0;
+        suffix[moving.len()] = by_upper;
         for i in (0..moving.len()).rev() {
-            suffix[i] = moving[i] * self.upper_radius[i] + suffix[i + 1];
+            by_upper += moving[i] * self.upper_radius[i];
+            suffix[i] = by_upper;
         }
         let mut by_lower = 0.0;
         let mut least = suffix[0];

@@ -165,7 +165,7 @@ impl CollisionWorld {
     /// order) changes when joint j changes by at most `joint_rates[j]` per unit: the bound
     /// the edge proofs divide that pair's margin by (derived in `self_pairs`).
     pub fn self_pair_rate(&self, index: usize, joint_rates: &[f64]) -> f64 {
-        self.pairs[index].weight(joint_rates, &mut Vec::new())
+        self.pairs[index].weight(joint_rates)
     }
 
     /// Bound on how far cylinder k (the solid) moves per radian of joint j: the distance of
