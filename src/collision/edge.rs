@@ -6,8 +6,9 @@
 //! of it before, and back), where `w_k = Σ_j |b_j - a_j| R_kj` and `R_kj` bounds the distance
 //! of cylinder k from joint j's axis, 0 where joint j does not move the solid (see
 //! `CollisionWorld::motion_radius`). The distance between a moving solid and a fixed one
-//! changes no faster than the solid moves, so if cylinder k's margin (distance − clearance) at s0 is m_k ≥ 0, every s with
-//! `w_k |s - s0| ≤ m_k` keeps cylinder k at least the clearance away. An interval [s0, s1]
+//! changes no faster than the solid moves, so if cylinder k's margin (distance − clearance)
+//! at s0 is m_k ≥ 0, every s with `w_k |s - s0| ≤ m_k` keeps cylinder k at least the
+//! clearance away. An interval [s0, s1]
 //! is therefore free when the free radii of its ends, `min_k m_k / w_k`, add up to its
 //! length.
 //!
@@ -184,8 +185,8 @@ impl CollisionWorld {
     ///
     /// `config_at(s, q)` appends the configuration at parameter s to the empty `q`;
     /// `weights[k]` must bound how far solid cylinder k moves per unit of s anywhere on the
-    /// interval (metres per unit; as in the module comment, a bound on the solid's motion). The cover argument of the module comment then applies
-    /// unchanged: an edge is the case `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1]. Self pairs
+    /// interval (metres per unit; as in the module comment, a bound on the solid's motion).
+    /// The cover argument of the module comment then applies unchanged: an edge is the case `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1]. Self pairs
     /// use `weights[a] + weights[b]`; [`Self::prove_curve_by_joint_rates`] is tighter.
     pub fn prove_curve(
         &self,

@@ -10,7 +10,7 @@ use super::distance::{
     cylinder_obstacle_distance, cylinders_at_least,
 };
 use super::shapes::PosedCylinder;
-use super::world::{CollisionWorld, Scratch};
+use super::world::{CollisionWorld, CylinderSlot, Scratch};
 
 impl CollisionWorld {
     /// Per-cylinder smallest distance to the static world (active obstacles and, for moving
@@ -39,29 +39,29 @@ impl CollisionWorld {
         let clearance = self.clearance();
         let floor = self.options().floor;
         let cylinders = self.pose_cylinders(q, scratch);
-        let static_free =
-            cylinders
-                .iter()
-                .zip(self.slots())
-                .enumerate()
-                .all(|(k, (cylinder, slot))| {
-                    if let Some(z) = floor
-                        && !slot.is_static()
-                        && cylinder_floor_height(cylinder, z) < clearance
-                    {
-                        return false;
-                    }
-                    if let Some(fixed) = self.fixed_nearest(k) {
-                        return fixed.is_none_or(|p| p.distance >= clearance);
-                    }
-                    let (centre, reach) = cylinder.bounding_sphere();
-                    self.active_obstacles().all(|(_, obstacle)| {
-                        let (c, r) = obstacle.bounding_sphere();
-                        let bound = reach + r + clearance;
-                        (c - centre).norm_squared() >= bound * bound
-                            || cylinder_obstacle_distance(cylinder, obstacle) >= clearance
-                    })
-                });
+        let keeps_clearance = |k: usize, cylinder: &PosedCylinder, slot: &CylinderSlot| {
+            if let Some(z) = floor
+                && !slot.is_static()
+                && cylinder_floor_height(cylinder, z) < clearance
+            {
+                return false;
+            }
+            if let Some(fixed) = self.fixed_nearest(k) {
+                return fixed.is_none_or(|p| p.distance >= clearance);
+            }
+            let (centre, reach) = cylinder.bounding_sphere();
+            self.active_obstacles().all(|(_, obstacle)| {
+                let (c, r) = obstacle.bounding_sphere();
+                let bound = reach + r + clearance;
+                (c - centre).norm_squared() >= bound * bound
+                    || cylinder_obstacle_distance(cylinder, obstacle) >= clearance
+            })
+        };
+        let static_free = cylinders
+            .iter()
+            .zip(self.slots())
+            .enumerate()
+            .all(|(k, (cylinder, slot))| keeps_clearance(k, cylinder, slot));
         static_free
             && self.pairs().iter().all(|pair| {
                 let [a, b] = pair.cylinders;

@@ -1,6 +1,6 @@
 //! Sines and cosines of joint angles, eight at a time.
 //!
-//! Six libm `sin_cos` calls were a sixth of a configuration check. Joint angles are small, so
+//! Six libm `sin_cos` calls per check were a sixth of a balls-only search's time. Joint angles are small, so
 //! a three-part Cody–Waite reduction by π/2 and Moshier's Cephes polynomials on [-π/4, π/4]
 //! give results within 2 ulp of 1 of libm's, branch-free, so the compiler computes the lanes
 //! side by side (four at once with AVX2, chosen at run time). Every lane is plain f64 add,

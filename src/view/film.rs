@@ -41,8 +41,7 @@ pub enum FilmError {
 impl Film {
     /// The GIF of `timeline` in `scene` seen by the default camera, the arm at the scene's
     /// start where a moment does not place it; `ghosts`, where given, stand in every frame, as
-    /// in the window's replay.
-    /// `progress(done, total)` follows each frame.
+    /// in the window's replay. `progress(done, total)` follows each frame.
     pub fn gif(
         &self,
         headless: &mut Headless,
