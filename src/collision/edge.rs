@@ -28,10 +28,12 @@ use std::collections::VecDeque;
 
 use nalgebra::Point3;
 
+use super::batch::{BatchScratch, LaneHit};
 use super::contact::{Contact, SelfDistance};
 use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds, cylinder_cylinder_distance};
 use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, Scratch};
+use crate::robot::lanes::{F4, LANES};
 
 /// Intervals shorter than this fraction of the span are not split further: the edge is then
 /// reported unproven, which callers treat as blocked.
@@ -127,6 +129,9 @@ pub struct EdgeScratch {
     joint_rates: Vec<f64>,
     q: Vec<f64>,
     queue: VecDeque<(f64, f64, f64, f64)>,
+    /// A round's configurations, joint by joint in lanes.
+    lane_q: Vec<F4>,
+    batch: BatchScratch,
     checks: u32,
 }
 
@@ -240,6 +245,12 @@ impl CollisionWorld {
     /// The cover search over `span`, with `scratch.weights` already set; `start_radius`, the
     /// free radius at `span[0]` where it is known, saves checking there. The margins at
     /// `span[1]` are kept in `scratch` when it checks free.
+    ///
+    /// The ends are checked one at a time (most blocked extensions collide at the end, and
+    /// the end's margins serve the next edges); the rest in rounds of [`LANES`]
+    /// configurations (`batch`), breadth first: each round takes up to [`LANES`] uncovered
+    /// intervals and spreads the lanes over them, evenly across the part of each that its
+    /// ends' radii leave uncovered.
     fn cover(
         &self,
         span: [f64; 2],
@@ -249,33 +260,26 @@ impl CollisionWorld {
     ) -> EdgeReport {
         scratch.margins.resize(self.cylinder_count(), 0.0);
         scratch.end_valid = false;
-        let min_interval = MIN_INTERVAL * (span[1] - span[0]).abs().max(f64::MIN_POSITIVE);
         scratch.checks = 0;
-        let mut radius_at = |s: f64, need: f64, scratch: &mut EdgeScratch| {
-            scratch.q.clear();
-            config_at(s, &mut scratch.q);
-            self.free_radius(scratch, need)
-        };
-        // A radius counts only up to the length of the intervals it ends (see `free_radius`).
-        let whole = (span[1] - span[0]).abs();
+        let [s0, s1] = span;
+        let whole = s1 - s0;
+        let min_interval = MIN_INTERVAL * whole.abs().max(f64::MIN_POSITIVE);
         let verdict = 'search: {
-            let r0 = match start_radius.map_or_else(|| radius_at(span[0], whole, scratch), Ok) {
-                Ok(r) => r,
-                Err(contact) => {
-                    break 'search EdgeVerdict::Collides {
-                        s: span[0],
-                        contact,
-                    };
-                }
+            // A radius counts only up to the length of the intervals it ends (see
+            // `free_radius`).
+            let mut radius_at = |s: f64, scratch: &mut EdgeScratch| {
+                scratch.q.clear();
+                config_at(s, &mut scratch.q);
+                scratch.checks += 1;
+                self.free_radius(scratch, whole)
             };
-            let r1 = match radius_at(span[1], whole, scratch) {
+            let r0 = match start_radius.map_or_else(|| radius_at(s0, scratch), Ok) {
                 Ok(r) => r,
-                Err(contact) => {
-                    break 'search EdgeVerdict::Collides {
-                        s: span[1],
-                        contact,
-                    };
-                }
+                Err(contact) => break 'search EdgeVerdict::Collides { s: s0, contact },
+            };
+            let r1 = match radius_at(s1, scratch) {
+                Ok(r) => r,
+                Err(contact) => break 'search EdgeVerdict::Collides { s: s1, contact },
             };
             // `scratch.q` is still the configuration the end check measured.
             scratch.end_q.clone_from(&scratch.q);
@@ -283,29 +287,100 @@ impl CollisionWorld {
             scratch.end_pairs.clone_from(&scratch.pair_margins);
             scratch.end_valid = true;
             scratch.queue.clear();
-            scratch.queue.push_back((span[0], r0, span[1], r1));
-            while let Some((s0, r0, s1, r1)) = scratch.queue.pop_front() {
-                if r0 + r1 >= s1 - s0 {
-                    continue;
-                }
-                let mid = 0.5 * (s0 + s1);
-                if s1 - s0 < min_interval || scratch.checks >= MAX_CHECKS {
-                    break 'search EdgeVerdict::Unproven { s: mid };
-                }
-                match radius_at(mid, mid - s0, scratch) {
-                    Ok(rm) => {
-                        scratch.queue.push_back((s0, r0, mid, rm));
-                        scratch.queue.push_back((mid, rm, s1, r1));
+            scratch.queue.push_back((s0, r0, s1, r1));
+            let mut open = Vec::with_capacity(LANES);
+            let mut round = Vec::with_capacity(LANES);
+            loop {
+                open.clear();
+                while open.len() < LANES {
+                    let Some((a, ra, b, rb)) = scratch.queue.pop_front() else {
+                        break;
+                    };
+                    if ra + rb >= b - a {
+                        continue;
                     }
-                    Err(contact) => break 'search EdgeVerdict::Collides { s: mid, contact },
+                    if b - a < min_interval || scratch.checks >= MAX_CHECKS {
+                        break 'search EdgeVerdict::Unproven { s: 0.5 * (a + b) };
+                    }
+                    open.push((a, ra, b, rb));
+                }
+                if open.is_empty() {
+                    break 'search EdgeVerdict::Free;
+                }
+                // The first intervals take the lanes left over.
+                let points_in = |i: usize| LANES / open.len() + usize::from(i < LANES % open.len());
+                round.clear();
+                for (i, &interval) in open.iter().enumerate() {
+                    spread(interval, points_in(i), &mut round);
+                }
+                let radii = match self.check_round(&round, &mut config_at, scratch) {
+                    Ok(radii) => radii,
+                    Err((s, contact)) => break 'search EdgeVerdict::Collides { s, contact },
+                };
+                let mut lane = 0;
+                for (i, &(a, ra, b, rb)) in open.iter().enumerate() {
+                    let mut last = (a, ra);
+                    for _ in 0..points_in(i) {
+                        let here = (round[lane].0, radii[lane]);
+                        scratch.queue.push_back((last.0, last.1, here.0, here.1));
+                        last = here;
+                        lane += 1;
+                    }
+                    scratch.queue.push_back((last.0, last.1, b, rb));
                 }
             }
-            EdgeVerdict::Free
         };
         EdgeReport {
             verdict,
             checks: scratch.checks,
         }
+    }
+
+    /// Free radii of the points `(s, need)` of one round (at most [`LANES`]), checked
+    /// together; the contact of the one with the smallest s that collides ends the round.
+    fn check_round(
+        &self,
+        round: &[(f64, f64)],
+        config_at: &mut impl FnMut(f64, &mut Vec<f64>),
+        scratch: &mut EdgeScratch,
+    ) -> Result<[f64; LANES], (f64, Contact)> {
+        debug_assert!(!round.is_empty() && round.len() <= LANES);
+        // Spare lanes repeat the last point: they cost nothing extra and are not read.
+        let point = |lane: usize| round[lane.min(round.len() - 1)];
+        scratch.lane_q.resize(self.robot().dof(), F4::default());
+        for lane in 0..LANES {
+            scratch.q.clear();
+            config_at(point(lane).0, &mut scratch.q);
+            for (joint, value) in scratch.lane_q.iter_mut().zip(&scratch.q) {
+                joint.0[lane] = *value;
+            }
+        }
+        scratch.checks += round.len() as u32;
+        let need = F4([point(0).1, point(1).1, point(2).1, point(3).1]);
+        let found = self.batch_radii(
+            &scratch.lane_q,
+            need,
+            &scratch.weights,
+            &scratch.pair_weights,
+            &mut scratch.batch,
+        );
+        let mut radii = [0.0; LANES];
+        let mut hits: Vec<(f64, usize, LaneHit)> = Vec::new();
+        for (lane, found) in found.into_iter().enumerate().take(round.len()) {
+            match found {
+                Ok(r) => radii[lane] = r,
+                Err(hit) => hits.push((round[lane].0, lane, hit)),
+            }
+        }
+        hits.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (s, lane, hit) in hits {
+            // Without a contact (see `lane_contact`) the lane keeps radius 0: it covers
+            // nothing, and the cover goes on around it.
+            if let Some(contact) = self.lane_contact(hit, lane, &scratch.batch) {
+                return Err((s, contact));
+            }
+        }
+        Ok(radii)
     }
 
     /// Free radius, in curve parameter, around the configuration in `scratch.q`, up to
@@ -321,7 +396,6 @@ impl CollisionWorld {
     /// The bracket runs where the capsules come closer than the clearance, and stops as soon
     /// as it proves the pair keeps it.
     fn free_radius(&self, scratch: &mut EdgeScratch, need: f64) -> Result<f64, Contact> {
-        scratch.checks += 1;
         let clearance = self.clearance();
         let cylinders = self.pose_cylinders(&scratch.q, &mut scratch.check);
         let weights = &scratch.weights;
@@ -373,5 +447,105 @@ impl CollisionWorld {
             }
         }
         Ok(radius)
+    }
+}
+
+/// Appends `n` points `(s, need)` for the uncovered interval `(a, ra, b, rb)`: spread evenly
+/// across the part its ends' radii leave uncovered, each measuring as far as its longer
+/// neighbouring interval (so the first point alone can reach back to `a`).
+fn spread((a, ra, b, rb): (f64, f64, f64, f64), n: usize, round: &mut Vec<(f64, f64)>) {
+    let (from, to) = (a + ra, b - rb);
+    let at = |m: usize| match m {
+        0 => a,
+        m if m == n + 1 => b,
+        m => from + (to - from) * (m as f64 / (n + 1) as f64),
+    };
+    round.extend((1..=n).map(|m| (at(m), (at(m) - at(m - 1)).max(at(m + 1) - at(m)))));
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::collision::WorldOptions;
+    use crate::scene::{BUILTIN_SCENES, builtin_scene};
+
+    /// Random rounds on every built-in scene, with the physical world and balls only: each
+    /// lane of the batch gives the reference `free_radius`'s verdict, its radius to rounding,
+    /// and where it collides the same contact.
+    #[test]
+    fn the_batch_gives_the_reference_radii_and_contacts() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        let (mut free, mut colliding, mut kinds) = (0, 0, [0; 3]);
+        for (name, _) in BUILTIN_SCENES {
+            let scene = builtin_scene(name).expect("built in");
+            for options in [WorldOptions::PHYSICAL, WorldOptions::BALLS_ONLY] {
+                let world = scene.collision_world().with_world(options);
+                let limits = world.robot().limits();
+                let mut scratch = EdgeScratch::default();
+                for _ in 0..400 {
+                    scratch.joint_rates.clear();
+                    scratch
+                        .joint_rates
+                        .extend(limits.iter().map(|_| rng.random_range(0.0..0.8)));
+                    world.weights_from_joint_rates(&mut scratch);
+                    let configs: Vec<Vec<f64>> = (0..LANES)
+                        .map(|_| {
+                            limits
+                                .iter()
+                                .map(|[lo, hi]| rng.random_range(*lo..*hi))
+                                .collect()
+                        })
+                        .collect();
+                    let need = F4([0, 1, 2, 3].map(|_| rng.random_range(0.01..1.0)));
+                    scratch.lane_q = (0..limits.len())
+                        .map(|j| F4([0, 1, 2, 3].map(|lane| configs[lane][j])))
+                        .collect();
+                    let found = world.batch_radii(
+                        &scratch.lane_q,
+                        need,
+                        &scratch.weights,
+                        &scratch.pair_weights,
+                        &mut scratch.batch,
+                    );
+                    for (lane, config) in configs.iter().enumerate() {
+                        scratch.q.clone_from(config);
+                        scratch.margins.resize(world.cylinder_count(), 0.0);
+                        match (found[lane], world.free_radius(&mut scratch, need.0[lane])) {
+                            (Ok(r), Ok(want)) => {
+                                assert!((r - want).abs() <= 1e-9, "{name}: {r} vs {want}");
+                                free += 1;
+                            }
+                            (Err(hit), Err(want)) => {
+                                let got = world
+                                    .lane_contact(hit, lane, &scratch.batch)
+                                    .expect("a contact");
+                                let kind = |c: &Contact| match c {
+                                    Contact::Obstacle(p) => (0, [p.cylinder, p.obstacle]),
+                                    Contact::Floor(f) => (1, [f.cylinder, 0]),
+                                    Contact::SelfPair(p) => (2, p.cylinders),
+                                };
+                                assert_eq!(kind(&got), kind(&want), "{name}: {got:?} vs {want:?}");
+                                assert!(
+                                    (got.distance() - want.distance()).abs() <= 1e-9,
+                                    "{name}: {got:?} vs {want:?}"
+                                );
+                                kinds[kind(&got).0] += 1;
+                                colliding += 1;
+                            }
+                            (got, want) => panic!("{name} {config:?}: {got:?} vs {want:?}"),
+                        }
+                    }
+                }
+            }
+        }
+        // Both verdicts and every kind of contact are exercised.
+        assert!(
+            free > 1000 && colliding > 1000,
+            "{free} free, {colliding} colliding"
+        );
+        assert!(kinds.iter().all(|&n| n > 50), "contacts by kind: {kinds:?}");
     }
 }

@@ -1,6 +1,7 @@
 //! Exact distances between the robot's solid cylinders and solid obstacles, the floor and each
 //! other; configuration checks and proven-free joint-space edges.
 
+mod batch;
 mod check;
 mod contact;
 mod coverage;

@@ -35,16 +35,23 @@ impl WorldOptions {
 pub(super) struct CylinderSlot {
     /// 1-based frame; 0 is the static base.
     pub frame: usize,
-    axis: usize,
-    from: f64,
-    length: f64,
-    radius: f64,
+    pub axis: usize,
+    pub from: f64,
+    pub length: f64,
+    pub radius: f64,
 }
 
 impl CylinderSlot {
     /// On the base: no joint moves it, and it stands on the floor rather than avoiding it.
     pub fn is_static(&self) -> bool {
         self.frame == 0
+    }
+
+    /// The radius of the smallest sphere enclosing the cylinder (see
+    /// [`PosedCylinder::bounding_sphere`]).
+    pub fn bounding_radius(&self) -> f64 {
+        let half = 0.5 * self.length;
+        (half * half + self.radius * self.radius).sqrt()
     }
 }
 
@@ -201,6 +208,10 @@ impl CollisionWorld {
                     .then(|| self.nearest_obstacle(k, cylinder, f64::INFINITY))
             })
             .collect()
+    }
+
+    pub(super) fn twists(&self) -> &[(f64, f64)] {
+        &self.twists
     }
 
     pub(super) fn slots(&self) -> &[CylinderSlot] {

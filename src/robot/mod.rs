@@ -4,6 +4,7 @@
 mod chain;
 pub mod ik;
 mod jacobian;
+pub(crate) mod lanes;
 mod trig;
 
 pub use chain::{Axis, Convention, Link, LinkCylinder, Pose, Robot, link_transform, pose_from_rpy};

@@ -53,8 +53,7 @@ pub(super) fn sin_cos(theta: f64) -> (f64, f64) {
 /// [`sin_cos`] of each angle: the sines, then the cosines.
 pub(super) fn sin_cos_lanes(thetas: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     if !thetas.iter().all(|&t| reducible(t)) {
-        let pairs = thetas.map(sin_cos);
-        return (pairs.map(|p| p.0), pairs.map(|p| p.1));
+        return beyond_reduction(thetas);
     }
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
@@ -62,6 +61,21 @@ pub(super) fn sin_cos_lanes(thetas: &[f64; LANES]) -> ([f64; LANES], [f64; LANES
         return unsafe { lanes_avx2(thetas) };
     }
     lanes(thetas)
+}
+
+/// [`sin_cos_lanes`] inlined into its caller, which chooses the instruction set (see
+/// `collision::batch`).
+#[inline(always)]
+pub(super) fn sin_cos_lanes_inline(thetas: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    if !thetas.iter().all(|&t| reducible(t)) {
+        return beyond_reduction(thetas);
+    }
+    lanes(thetas)
+}
+
+fn beyond_reduction(thetas: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    let pairs = thetas.map(sin_cos);
+    (pairs.map(|p| p.0), pairs.map(|p| p.1))
 }
 
 fn reducible(theta: f64) -> bool {

@@ -1,0 +1,334 @@
+//! Free radii of four configurations at once: the edge proof's hot path in f64 lanes.
+//!
+//! FK, the cylinders' poses, the obstacle and floor distances and the self pairs' sphere and
+//! capsule screens run side by side for the four configurations (VAMP's lanes across
+//! configurations; AVX2 chosen at run time, the same code without it). A lane measures what
+//! `free_radius` measures, with the same lower bounds, and only the GJK bracket of a pair
+//! whose capsules come closer than the clearance runs one lane at a time. A lane that may
+//! collide is not decided here: the exact one-at-a-time `free_radius` checks it again and
+//! finds the contact, so reports come from the reference path.
+//!
+//! The lanes' sums run in another order than the reference's, so a radius differs from it by
+//! rounding (≈1e-15 m of margin), the same slack the cover already allows.
+
+use nalgebra::{Point3, Vector3};
+
+use super::contact::{Contact, FloorDistance, SelfDistance};
+use super::distance::{
+    cylinder_cylinder_bounds, cylinder_cylinder_distance, cylinder_floor_height,
+};
+use super::shapes::{Obstacle, PosedCylinder};
+use super::world::CollisionWorld;
+use crate::robot::lanes::{self, F4, LANES, LanePose, V4};
+
+/// A robot cylinder in each lane: the first disc's centre, the unit axis and the bounding
+/// sphere's centre.
+#[derive(Debug, Clone, Copy, Default)]
+struct LaneCylinder {
+    base: V4,
+    axis: V4,
+    centre: V4,
+}
+
+/// Why a lane may come closer than the clearance: a cylinder against the static world, or a
+/// checked self pair (its index); [`CollisionWorld::lane_contact`] measures the contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) enum LaneHit {
+    Static(usize),
+    Pair(usize),
+}
+
+/// Reusable buffers for [`CollisionWorld::batch_radii`].
+#[derive(Debug, Clone, Default)]
+pub(super) struct BatchScratch {
+    frames: Vec<LanePose>,
+    cylinders: Vec<LaneCylinder>,
+}
+
+impl CollisionWorld {
+    /// `free_radius` of four configurations (`q[j]`: joint j in each lane), each up to its
+    /// lane of `need`, with the edge's cylinder and pair weights: `Some(radius)` for a lane
+    /// that keeps the clearance, `None` for one that may not (see the module comment).
+    pub(super) fn batch_radii(
+        &self,
+        q: &[F4],
+        need: F4,
+        weights: &[f64],
+        pair_weights: &[f64],
+        scratch: &mut BatchScratch,
+    ) -> [Result<f64, LaneHit>; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
+            return unsafe { self.batch_radii_avx2(q, need, weights, pair_weights, scratch) };
+        }
+        self.batch_radii_lanes(q, need, weights, pair_weights, scratch)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn batch_radii_avx2(
+        &self,
+        q: &[F4],
+        need: F4,
+        weights: &[f64],
+        pair_weights: &[f64],
+        scratch: &mut BatchScratch,
+    ) -> [Result<f64, LaneHit>; LANES] {
+        self.batch_radii_lanes(q, need, weights, pair_weights, scratch)
+    }
+
+    #[inline(always)]
+    fn batch_radii_lanes(
+        &self,
+        q: &[F4],
+        need: F4,
+        weights: &[f64],
+        pair_weights: &[f64],
+        scratch: &mut BatchScratch,
+    ) -> [Result<f64, LaneHit>; LANES] {
+        let clearance = F4::splat(self.clearance());
+        self.pose_lanes(q, scratch);
+        let mut collides = [false; LANES];
+        // Per lane, the cylinder with the most negative static margin so far, and that margin.
+        let mut worst: [Option<(usize, f64)>; LANES] = [None; LANES];
+        let mut radius = need;
+        let floor = self.options().floor;
+        // The distal cylinders first: they move fastest, so the radius falls soonest.
+        for (k, (cylinder, slot)) in scratch.cylinders.iter().zip(self.slots()).enumerate().rev() {
+            let w = weights[k];
+            // Obstacles farther than this are not measured: they cannot lower the radius so
+            // far. It is below 0 only in a lane that already collides, and the limit stays at
+            // least the clearance, so a negative margin always has a contact behind it.
+            let mut nearest = clearance + radius.max(F4::splat(0.0)) * F4::splat(w);
+            match self.fixed_nearest(k) {
+                Some(fixed) => {
+                    if let Some(pair) = fixed {
+                        nearest = nearest.min(F4::splat(pair.distance));
+                    }
+                }
+                None => {
+                    let reach = F4::splat(slot.bounding_radius());
+                    for (_, obstacle) in self.active_obstacles() {
+                        let Obstacle::Ball(ball) = obstacle;
+                        let centre = lanes::splat_point(ball.center);
+                        let offset = lanes::sub(centre, cylinder.centre);
+                        let bound = nearest + reach + F4::splat(ball.radius);
+                        // One test for the four lanes, without a branch per lane.
+                        if (lanes::dot(offset, offset) - bound * bound).least() >= 0.0 {
+                            continue;
+                        }
+                        let distance =
+                            ball_distance(cylinder, slot.length, slot.radius, centre, ball.radius);
+                        nearest = nearest.min(distance);
+                    }
+                }
+            }
+            if let Some(z) = floor
+                && !slot.is_static()
+            {
+                nearest = nearest.min(floor_height(cylinder, slot.length, slot.radius, z));
+            }
+            let margin = nearest - clearance;
+            if margin.least() < 0.0 {
+                for (lane, m) in margin.0.into_iter().enumerate() {
+                    // Ties go to the lower index, as in `static_margins` (this loop runs
+                    // backwards).
+                    if m < 0.0 && worst[lane].is_none_or(|(_, w)| m <= w) {
+                        worst[lane] = Some((k, m));
+                        collides[lane] = true;
+                    }
+                }
+            }
+            if w > 0.0 {
+                radius = radius.min(margin / F4::splat(w));
+            }
+        }
+        let mut first_pair: [Option<usize>; LANES] = [None; LANES];
+        for (index, (pair, &w)) in self.pairs().iter().zip(pair_weights).enumerate() {
+            let [a, b] = pair.cylinders;
+            let (ca, cb) = (&scratch.cylinders[a], &scratch.cylinders[b]);
+            let (slot_a, slot_b) = (&self.slots()[a], &self.slots()[b]);
+            // Past this distance the pair neither collides nor shortens the radius.
+            let enough = clearance
+                + if w > 0.0 {
+                    radius * F4::splat(w)
+                } else {
+                    F4::splat(0.0)
+                };
+            let apart = enough + F4::splat(slot_a.bounding_radius() + slot_b.bounding_radius());
+            let offset = lanes::sub(ca.centre, cb.centre);
+            let far = lanes::dot(offset, offset).ge(apart * apart);
+            if lanes::all(far) {
+                continue;
+            }
+            let capsule = segment_distance(ca, slot_a.length, cb, slot_b.length)
+                - F4::splat(slot_a.radius + slot_b.radius);
+            let mut margin = F4::select(far, enough - clearance, capsule - clearance);
+            for lane in 0..LANES {
+                // A lane that already collides has its contact.
+                if far[lane] || collides[lane] || capsule.0[lane] >= self.clearance() {
+                    continue;
+                }
+                let (pa, pb) = (
+                    posed(ca, lane, slot_a.length, slot_a.radius),
+                    posed(cb, lane, slot_b.length, slot_b.radius),
+                );
+                let (lower, _) =
+                    cylinder_cylinder_bounds(&pa, &pb, enough.0[lane], self.clearance());
+                if lower < self.clearance() {
+                    collides[lane] = true;
+                    first_pair[lane] = Some(index);
+                }
+                margin.0[lane] = lower - self.clearance();
+            }
+            if w > 0.0 {
+                radius = F4::select(far, radius, radius.min(margin / F4::splat(w)));
+            }
+        }
+        let verdict = |lane: usize| match (worst[lane], first_pair[lane]) {
+            (Some((k, _)), _) => Err(LaneHit::Static(k)),
+            (None, Some(index)) => Err(LaneHit::Pair(index)),
+            (None, None) => Ok(radius.0[lane]),
+        };
+        [verdict(0), verdict(1), verdict(2), verdict(3)]
+    }
+
+    /// The contact behind lane `lane`'s hit in the last batch `scratch` holds, measured one
+    /// lane at a time by the reference's functions on the lane's poses (only the contact a
+    /// caller reports is measured); `None` only where [`Self::static_contact`] says so.
+    pub(super) fn lane_contact(
+        &self,
+        hit: LaneHit,
+        lane: usize,
+        scratch: &BatchScratch,
+    ) -> Option<Contact> {
+        let cylinder = |c: usize| {
+            let slot = &self.slots()[c];
+            posed(&scratch.cylinders[c], lane, slot.length, slot.radius)
+        };
+        match hit {
+            LaneHit::Static(k) => self.static_contact(k, &cylinder(k)),
+            LaneHit::Pair(index) => {
+                let [a, b] = self.pairs()[index].cylinders;
+                Some(Contact::SelfPair(SelfDistance {
+                    cylinders: [a, b],
+                    distance: cylinder_cylinder_distance(&cylinder(a), &cylinder(b)),
+                }))
+            }
+        }
+    }
+
+    /// The contact of cylinder `k` posed as `cylinder`, whose static margin is below 0: its
+    /// nearest obstacle or the floor, whichever is nearer, as `static_margins` reports it;
+    /// `None` in a world with neither, where no margin is below 0.
+    fn static_contact(&self, k: usize, cylinder: &PosedCylinder) -> Option<Contact> {
+        let slot = &self.slots()[k];
+        let nearest = match self.fixed_nearest(k) {
+            Some(fixed) => fixed,
+            None => self.nearest_obstacle(k, cylinder, f64::INFINITY),
+        };
+        let floor = self
+            .options()
+            .floor
+            .filter(|_| !slot.is_static())
+            .map(|z| cylinder_floor_height(cylinder, z));
+        Some(match (nearest, floor) {
+            (Some(pair), Some(height)) if height >= pair.distance => Contact::Obstacle(pair),
+            (_, Some(height)) => Contact::Floor(FloorDistance {
+                cylinder: k,
+                height,
+            }),
+            (Some(pair), None) => Contact::Obstacle(pair),
+            (None, None) => return None,
+        })
+    }
+
+    /// Every cylinder posed in each lane into `scratch.cylinders`.
+    #[inline(always)]
+    fn pose_lanes(&self, q: &[F4], scratch: &mut BatchScratch) {
+        let robot = self.robot();
+        scratch.frames.resize(robot.dof(), LanePose::default());
+        robot.fk_lanes(self.twists(), q, &mut scratch.frames);
+        let base = LanePose::splat(&robot.base);
+        scratch
+            .cylinders
+            .resize(self.cylinder_count(), LaneCylinder::default());
+        for (slot, cylinder) in self.slots().iter().zip(&mut scratch.cylinders) {
+            let frame = match slot.frame {
+                0 => &base,
+                f => &scratch.frames[f - 1],
+            };
+            // Field by field, in place: a pushed cylinder was copied whole.
+            cylinder.axis = frame.column(slot.axis);
+            cylinder.base = lanes::add(
+                frame.translation,
+                lanes::scale(cylinder.axis, F4::splat(slot.from)),
+            );
+            cylinder.centre = lanes::add(
+                cylinder.base,
+                lanes::scale(cylinder.axis, F4::splat(0.5 * slot.length)),
+            );
+        }
+    }
+}
+
+/// `cylinder_ball_distance` in lanes: the axial and radial excess of the ball's centre over
+/// the solid cylinder, their norm, less the ball's radius, at least 0.
+#[inline(always)]
+fn ball_distance(cylinder: &LaneCylinder, length: f64, radius: f64, centre: V4, ball: f64) -> F4 {
+    let zero = F4::splat(0.0);
+    let w = lanes::sub(centre, cylinder.base);
+    let h = lanes::dot(w, cylinder.axis);
+    let across = lanes::sub(w, lanes::scale(cylinder.axis, h));
+    let radial = lanes::dot(across, across).sqrt();
+    let axial_excess = (-h).max(h - F4::splat(length)).max(zero);
+    let radial_excess = (radial - F4::splat(radius)).max(zero);
+    ((axial_excess * axial_excess + radial_excess * radial_excess).sqrt() - F4::splat(ball))
+        .max(zero)
+}
+
+/// `cylinder_floor_height` in lanes: the lower disc's lowest rim point above z = `floor`.
+#[inline(always)]
+fn floor_height(cylinder: &LaneCylinder, length: f64, radius: f64, floor: f64) -> F4 {
+    let [x, y, z] = cylinder.axis;
+    let top = cylinder.base[2] + z * F4::splat(length);
+    let lowest = cylinder.base[2].min(top) - F4::splat(radius) * (x * x + y * y).sqrt();
+    lowest - F4::splat(floor)
+}
+
+/// The distance between two cylinders' axis segments in lanes, as the reference's
+/// `segment_distance` (Ericson 5.1.9) with its branches as selects.
+#[inline(always)]
+fn segment_distance(a: &LaneCylinder, length_a: f64, b: &LaneCylinder, length_b: f64) -> F4 {
+    let zero = F4::splat(0.0);
+    let d1 = lanes::scale(a.axis, F4::splat(length_a));
+    let d2 = lanes::scale(b.axis, F4::splat(length_b));
+    let r = lanes::sub(a.base, b.base);
+    let (aa, ee, f) = (lanes::dot(d1, d1), lanes::dot(d2, d2), lanes::dot(d2, r));
+    let c = lanes::dot(d1, r);
+    let bb = lanes::dot(d1, d2);
+    let denom = aa * ee - bb * bb;
+    let s = F4::select(denom.gt(zero), ((bb * f - c * ee) / denom).clamp01(), zero);
+    let t = (bb * s + f) / ee;
+    let (below, above) = (t.lt(zero), t.gt(F4::splat(1.0)));
+    let s = F4::select(
+        below,
+        (-c / aa).clamp01(),
+        F4::select(above, ((bb - c) / aa).clamp01(), s),
+    );
+    let t = F4::select(below, zero, F4::select(above, F4::splat(1.0), t));
+    let gap = lanes::sub(lanes::add(r, lanes::scale(d1, s)), lanes::scale(d2, t));
+    lanes::dot(gap, gap).sqrt()
+}
+
+/// Lane `lane` of a lane cylinder as a posed cylinder, for the one-lane GJK bracket.
+fn posed(cylinder: &LaneCylinder, lane: usize, length: f64, radius: f64) -> PosedCylinder {
+    let at = |v: V4| [v[0].0[lane], v[1].0[lane], v[2].0[lane]];
+    PosedCylinder {
+        base: Point3::from(at(cylinder.base)),
+        axis: Vector3::from(at(cylinder.axis)),
+        length,
+        radius,
+    }
+}
