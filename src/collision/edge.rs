@@ -31,6 +31,7 @@ use nalgebra::Point3;
 use super::batch::{BatchScratch, LaneHit};
 use super::contact::{Contact, SelfDistance};
 use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds, cylinder_cylinder_distance};
+use super::margins::Reach;
 use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, Scratch};
 use crate::robot::lanes::{F4, LANES};
@@ -398,10 +399,11 @@ impl CollisionWorld {
     fn free_radius(&self, scratch: &mut EdgeScratch, need: f64) -> Result<f64, Contact> {
         let clearance = self.clearance();
         let cylinders = self.pose_cylinders(&scratch.q, &mut scratch.check);
-        let weights = &scratch.weights;
-        let worst = self.static_margins(cylinders, &mut scratch.margins, |k| {
-            clearance + need * weights[k]
-        });
+        let reach = Reach::Radius {
+            need,
+            weights: &scratch.weights,
+        };
+        let worst = self.static_margins(cylinders, &mut scratch.margins, reach);
         if let Some(contact) = worst.filter(|w| self.margin(w) < 0.0) {
             return Err(contact);
         }

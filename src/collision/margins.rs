@@ -12,6 +12,17 @@ use super::distance::{
 use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, CylinderSlot, Scratch};
 
+/// How far [`CollisionWorld::static_margins`] measures.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Reach<'w> {
+    /// Every obstacle, exactly.
+    All,
+    /// As far as a free radius up to `need` can use, with the edge's cylinder `weights`: no
+    /// farther than `need` times a cylinder's weight, nor than the radius the cylinders
+    /// measured before it leave.
+    Radius { need: f64, weights: &'w [f64] },
+}
+
 impl CollisionWorld {
     /// Per-cylinder smallest distance to the static world (active obstacles and, for moving
     /// cylinders, the floor) minus the clearance, written to `margins` (one per cylinder).
@@ -23,7 +34,7 @@ impl CollisionWorld {
         margins: &mut [f64],
     ) -> Option<Contact> {
         let cylinders = self.pose_cylinders(q, scratch);
-        let worst = self.static_margins(cylinders, margins, |_| f64::INFINITY);
+        let worst = self.static_margins(cylinders, margins, Reach::All);
         let Some(closest_pair) = self.closest_pair(cylinders) else {
             return worst;
         };
@@ -77,26 +88,37 @@ impl CollisionWorld {
 
     /// Margins against the static world (see [`Self::cylinder_margins`]); the worst contact.
     ///
-    /// Obstacles farther from cylinder k than `enough(k)` (at least the clearance) are not
-    /// measured: its margin is then `enough(k) - clearance` unless the floor is nearer, a
-    /// lower bound that says what its user needs. Every contact closer than the clearance is
-    /// still found exactly, so the worst contact is the same whenever one collides.
+    /// With [`Reach::Radius`] obstacles beyond what the free radius can still use are not
+    /// measured: a cylinder's margin is then that limit minus the clearance unless the floor
+    /// is nearer, a lower bound that says what its user needs. Every contact closer than the
+    /// clearance is still found exactly, so the worst contact is the same whenever one
+    /// collides (ties go to the lower index either way).
     pub(super) fn static_margins(
         &self,
         cylinders: &[PosedCylinder],
         margins: &mut [f64],
-        enough: impl Fn(usize) -> f64,
+        reach: Reach,
     ) -> Option<Contact> {
         let clearance = self.clearance();
         let floor = self.options().floor;
-        let mut worst: Option<(Contact, f64)> = None;
-        for (k, ((cylinder, slot), margin)) in cylinders
-            .iter()
-            .zip(self.slots())
-            .zip(margins.iter_mut())
-            .enumerate()
-        {
-            let limit = enough(k);
+        let count = cylinders.len();
+        let mut worst: Option<(Contact, f64, usize)> = None;
+        // The free radius so far: the smallest margin over weight of the cylinders measured.
+        let mut radius = f64::INFINITY;
+        // The distal cylinders first when the radius limits: they move fastest, so it falls
+        // soonest.
+        let order = (0..count).map(|i| match reach {
+            Reach::All => i,
+            Reach::Radius { .. } => count - 1 - i,
+        });
+        for k in order {
+            let (cylinder, slot) = (&cylinders[k], &self.slots()[k]);
+            let limit = match reach {
+                Reach::All => f64::INFINITY,
+                Reach::Radius { need, weights } => {
+                    clearance + need.min(radius.max(0.0)) * weights[k]
+                }
+            };
             // A cylinder no joint moves is where it was when the world found its nearest
             // obstacle.
             let nearest = match self.fixed_nearest(k) {
@@ -117,14 +139,19 @@ impl CollisionWorld {
                     }));
                 }
             }
-            *margin = least;
-            if let Some(c) = contact
-                && worst.is_none_or(|(_, m)| least < m)
+            margins[k] = least;
+            if let Reach::Radius { weights, .. } = reach
+                && weights[k] > 0.0
             {
-                worst = Some((c, least));
+                radius = radius.min(least / weights[k]);
+            }
+            if let Some(c) = contact
+                && worst.is_none_or(|(_, m, at)| least < m || (least == m && k < at))
+            {
+                worst = Some((c, least, k));
             }
         }
-        worst.map(|(c, _)| c)
+        worst.map(|(c, ..)| c)
     }
 
     /// The exact nearest active obstacle of cylinder `k` nearer than `limit`. Obstacles whose
