@@ -62,7 +62,7 @@ impl CollisionWorld {
             // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
             return unsafe { self.batch_radii_avx2(q, need, weights, pair_weights, scratch) };
         }
-        self.batch_radii_lanes(q, need, weights, pair_weights, scratch)
+        self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -75,11 +75,13 @@ impl CollisionWorld {
         pair_weights: &[f64],
         scratch: &mut BatchScratch,
     ) -> [Result<f64, LaneHit>; LANES] {
-        self.batch_radii_lanes(q, need, weights, pair_weights, scratch)
+        self.batch_radii_lanes::<true>(q, need, weights, pair_weights, scratch)
     }
 
+    /// The batch; `AVX2` only from [`Self::batch_radii_avx2`], where the ball screen uses
+    /// AVX2 instructions directly.
     #[inline(always)]
-    fn batch_radii_lanes(
+    fn batch_radii_lanes<const AVX2: bool>(
         &self,
         q: &[F4],
         need: F4,
@@ -115,7 +117,13 @@ impl CollisionWorld {
                         let offset = lanes::sub(centre, cylinder.centre);
                         let bound = nearest + reach + F4::splat(ball.radius);
                         // One test for the four lanes, without a branch per lane.
-                        if (lanes::dot(offset, offset) - bound * bound).least() >= 0.0 {
+                        let beyond = if AVX2 {
+                            // SAFETY: `AVX2` is set only where the CPU has AVX2.
+                            unsafe { avx2::all_beyond(offset, bound) }
+                        } else {
+                            (lanes::dot(offset, offset) - bound * bound).least() >= 0.0
+                        };
+                        if beyond {
                             continue;
                         }
                         let distance =
@@ -330,5 +338,39 @@ fn posed(cylinder: &LaneCylinder, lane: usize, length: f64, radius: f64) -> Pose
         axis: Vector3::from(at(cylinder.axis)),
         length,
         radius,
+    }
+}
+
+/// The ball screen in AVX2 instructions: the lane-wise code above became two-wide, with
+/// coordinates paired instead of lanes (measured). The same operations in the same order, so
+/// the same decisions bit for bit.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::{
+        _CMP_LT_OQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_movemask_pd,
+        _mm256_mul_pd, _mm256_setzero_pd, _mm256_sub_pd,
+    };
+
+    use crate::robot::lanes::{F4, V4};
+
+    /// Whether every lane of `offset` is at least `bound` long.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline(always)]
+    pub unsafe fn all_beyond(offset: V4, bound: F4) -> bool {
+        // SAFETY: the loads read four f64 from arrays of four; the rest needs only AVX,
+        // which the caller guarantees.
+        unsafe {
+            let load = |x: &F4| _mm256_loadu_pd(x.0.as_ptr());
+            let [x, y, z] = offset.each_ref().map(load);
+            let squared = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
+                _mm256_mul_pd(z, z),
+            );
+            let b = load(&bound);
+            let slack = _mm256_sub_pd(squared, _mm256_mul_pd(b, b));
+            _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(slack, _mm256_setzero_pd())) == 0
+        }
     }
 }
