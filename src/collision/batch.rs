@@ -65,6 +65,20 @@ impl CollisionWorld {
         self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch)
     }
 
+    /// [`Self::batch_radii`] without AVX2 whatever the CPU has, for the tests that hold the
+    /// two to the same bits.
+    #[cfg(test)]
+    pub(super) fn batch_radii_portable(
+        &self,
+        q: &[F4],
+        need: F4,
+        weights: &[f64],
+        pair_weights: &[f64],
+        scratch: &mut BatchScratch,
+    ) -> [Result<f64, LaneHit>; LANES] {
+        self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch)
+    }
+
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn batch_radii_avx2(

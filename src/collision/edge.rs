@@ -476,7 +476,7 @@ mod tests {
 
     /// Random rounds on every built-in scene, with the physical world and balls only: each
     /// lane of the batch gives the reference `free_radius`'s verdict, its radius to rounding,
-    /// and where it collides the same contact.
+    /// and where it collides the same contact; without AVX2 the batch gives the same bits.
     #[test]
     fn the_batch_gives_the_reference_radii_and_contacts() {
         let mut rng = ChaCha8Rng::seed_from_u64(13);
@@ -512,6 +512,15 @@ mod tests {
                         &scratch.pair_weights,
                         &mut scratch.batch,
                     );
+                    let mut portable_scratch = BatchScratch::default();
+                    let portable = world.batch_radii_portable(
+                        &scratch.lane_q,
+                        need,
+                        &scratch.weights,
+                        &scratch.pair_weights,
+                        &mut portable_scratch,
+                    );
+                    assert_eq!(found, portable, "{name}: the same bits without AVX2");
                     for (lane, config) in configs.iter().enumerate() {
                         scratch.q.clone_from(config);
                         scratch.margins.resize(world.cylinder_count(), 0.0);
