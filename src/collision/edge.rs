@@ -19,8 +19,9 @@
 //! per-cylinder bounds uses w_a + w_b, which holds for any two moving solids. The free radius
 //! is the smallest m / w over cylinders and pairs.
 //!
-//! Intervals that are not covered are split at their midpoint, breadth first, so a collision
-//! in the middle of an edge is found after few checks. `Free` is only returned
+//! Intervals that are not covered are split breadth first, [`LANES`] configurations at a time
+//! (see `cover`), so a collision in the middle of an edge is found after few checks. `Free`
+//! is only returned
 //! when every s in [0, 1] is covered; floating-point rounding of the margins is the only
 //! slack (≈1e-15 m).
 
@@ -472,6 +473,7 @@ mod tests {
 
     use super::*;
     use crate::collision::WorldOptions;
+    use crate::robot::Convention;
     use crate::scene::{BUILTIN_SCENES, builtin_scene};
 
     /// Random rounds on every built-in scene, with the physical world and balls only: each
@@ -483,8 +485,22 @@ mod tests {
         let (mut free, mut colliding, mut kinds) = (0, 0, [0; 3]);
         for (name, _) in BUILTIN_SCENES {
             let scene = builtin_scene(name).expect("built in");
-            for options in [WorldOptions::PHYSICAL, WorldOptions::BALLS_ONLY] {
-                let world = scene.collision_world().with_world(options);
+            // The seed's table read as standard DH too: the batch builds either convention.
+            let mut standard = scene.robot.clone();
+            standard.convention = Convention::Standard;
+            let robots = [scene.robot.clone()]
+                .into_iter()
+                .chain((*name == "seed").then_some(standard));
+            for (robot, options) in robots.flat_map(|robot| {
+                [WorldOptions::PHYSICAL, WorldOptions::BALLS_ONLY].map(|o| (robot.clone(), o))
+            }) {
+                let world = CollisionWorld::new(
+                    robot,
+                    crate::collision::balls(&scene.obstacles),
+                    &scene.ignored_obstacles(),
+                    scene.clearance,
+                )
+                .with_world(options);
                 let limits = world.robot().limits();
                 let mut scratch = EdgeScratch::default();
                 for _ in 0..400 {
