@@ -131,13 +131,7 @@ impl CollisionWorld {
                         let offset = lanes::sub(centre, cylinder.centre);
                         let bound = nearest + reach + F4::splat(ball.radius);
                         // One test for the four lanes, without a branch per lane.
-                        let beyond = if AVX2 {
-                            // SAFETY: `AVX2` is set only where the CPU has AVX2.
-                            unsafe { avx2::all_beyond(offset, bound) }
-                        } else {
-                            (lanes::dot(offset, offset) - bound * bound).least() >= 0.0
-                        };
-                        if beyond {
+                        if lanes::shorter_mask::<AVX2>(offset, bound) == 0 {
                             continue;
                         }
                         let distance =
@@ -180,10 +174,11 @@ impl CollisionWorld {
                 };
             let apart = enough + F4::splat(slot_a.bounding_radius() + slot_b.bounding_radius());
             let offset = lanes::sub(ca.centre, cb.centre);
-            let far = lanes::dot(offset, offset).ge(apart * apart);
-            if lanes::all(far) {
+            let near = lanes::shorter_mask::<AVX2>(offset, apart);
+            if near == 0 {
                 continue;
             }
+            let far = [0, 1, 2, 3].map(|lane| near & (1 << lane) == 0);
             let capsule = segment_distance(ca, slot_a.length, cb, slot_b.length)
                 - F4::splat(slot_a.radius + slot_b.radius);
             let mut margin = F4::select(far, enough - clearance, capsule - clearance);
@@ -352,39 +347,5 @@ fn posed(cylinder: &LaneCylinder, lane: usize, length: f64, radius: f64) -> Pose
         axis: Vector3::from(at(cylinder.axis)),
         length,
         radius,
-    }
-}
-
-/// The ball screen in AVX2 instructions: the lane-wise code above became two-wide, with
-/// coordinates paired instead of lanes (measured). The same operations in the same order, so
-/// the same decisions bit for bit.
-#[cfg(target_arch = "x86_64")]
-mod avx2 {
-    use std::arch::x86_64::{
-        _CMP_LT_OQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_movemask_pd,
-        _mm256_mul_pd, _mm256_setzero_pd, _mm256_sub_pd,
-    };
-
-    use crate::robot::lanes::{F4, V4};
-
-    /// Whether every lane of `offset` is at least `bound` long.
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[inline(always)]
-    pub unsafe fn all_beyond(offset: V4, bound: F4) -> bool {
-        // SAFETY: the loads read four f64 from arrays of four; the rest needs only AVX,
-        // which the caller guarantees.
-        unsafe {
-            let load = |x: &F4| _mm256_loadu_pd(x.0.as_ptr());
-            let [x, y, z] = offset.each_ref().map(load);
-            let squared = _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
-                _mm256_mul_pd(z, z),
-            );
-            let b = load(&bound);
-            let slack = _mm256_sub_pd(squared, _mm256_mul_pd(b, b));
-            _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(slack, _mm256_setzero_pd())) == 0
-        }
     }
 }

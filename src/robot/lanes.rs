@@ -71,11 +71,6 @@ impl F4 {
     }
 
     #[inline(always)]
-    pub fn ge(self, other: Self) -> M4 {
-        self.test(other, |a, b| a >= b)
-    }
-
-    #[inline(always)]
     pub fn gt(self, other: Self) -> M4 {
         self.test(other, |a, b| a > b)
     }
@@ -126,9 +121,58 @@ impl Neg for F4 {
     }
 }
 
+/// A bit per lane (lane i at bit i) where `offset` is shorter than `bound`.
+///
+/// With `AVX2` the comparison runs in AVX2 instructions: written lane-wise it became two-wide
+/// code with the coordinates paired instead of the lanes (measured). It must be set only
+/// where the CPU has AVX2, in code compiled for it (see `collision::batch`). The same
+/// operations in the same order either way, so the same bits.
 #[inline(always)]
-pub fn all(mask: M4) -> bool {
-    mask.iter().all(|&m| m)
+pub fn shorter_mask<const AVX2: bool>(offset: V4, bound: F4) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    if AVX2 {
+        // SAFETY: the caller sets `AVX2` only where the CPU has it.
+        return unsafe { avx2::shorter_mask(offset, bound) };
+    }
+    let slack = dot(offset, offset) - bound * bound;
+    slack
+        .0
+        .iter()
+        .enumerate()
+        .fold(0, |mask, (lane, s)| mask | (u32::from(*s < 0.0) << lane))
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::{
+        _CMP_LT_OQ, _mm256_add_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_movemask_pd,
+        _mm256_mul_pd, _mm256_setzero_pd, _mm256_sub_pd,
+    };
+
+    use super::{F4, V4};
+
+    /// [`super::shorter_mask`] in AVX2 instructions.
+    ///
+    /// # Safety
+    /// The CPU must have AVX2.
+    #[inline(always)]
+    pub unsafe fn shorter_mask(offset: V4, bound: F4) -> u32 {
+        // SAFETY: the loads read four f64 from arrays of four; the rest needs only AVX,
+        // which the caller guarantees.
+        unsafe {
+            let load = |x: &F4| _mm256_loadu_pd(x.0.as_ptr());
+            let [x, y, z] = offset.each_ref().map(load);
+            let squared = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(x, x), _mm256_mul_pd(y, y)),
+                _mm256_mul_pd(z, z),
+            );
+            let b = load(&bound);
+            let slack = _mm256_sub_pd(squared, _mm256_mul_pd(b, b));
+            let shorter = _mm256_cmp_pd::<_CMP_LT_OQ>(slack, _mm256_setzero_pd());
+            // Four sign bits: the cast keeps them.
+            _mm256_movemask_pd(shorter) as u32
+        }
+    }
 }
 
 #[inline(always)]
