@@ -2,11 +2,11 @@
 //!
 //! FK, the cylinders' poses, the obstacle and floor distances and the self pairs' sphere and
 //! capsule screens run side by side for the four configurations (VAMP's lanes across
-//! configurations; AVX2 chosen at run time, the same code without it). A lane measures what
-//! `free_radius` measures, with the same lower bounds, and only the GJK bracket of a pair
-//! whose capsules come closer than the clearance runs one lane at a time. A lane that may
-//! collide is not decided here: the exact one-at-a-time `free_radius` checks it again and
-//! finds the contact, so reports come from the reference path.
+//! configurations; AVX2 chosen at run time, the same code and the same bits without it). A
+//! lane measures what `free_radius` measures, with the same lower bounds, and only the GJK
+//! bracket of a pair whose capsules come closer than the clearance runs one lane at a time.
+//! A lane that collides says what hit ([`LaneHit`]); the contact a caller reports is then
+//! measured by the reference functions on that lane's poses ([`CollisionWorld::lane_contact`]).
 //!
 //! The lanes' sums run in another order than the reference's, so a radius differs from it by
 //! rounding (≈1e-15 m of margin), the same slack the cover already allows.
@@ -47,8 +47,8 @@ pub(super) struct BatchScratch {
 
 impl CollisionWorld {
     /// `free_radius` of four configurations (`q[j]`: joint j in each lane), each up to its
-    /// lane of `need`, with the edge's cylinder and pair weights: `Some(radius)` for a lane
-    /// that keeps the clearance, `None` for one that may not (see the module comment).
+    /// lane of `need`, with the edge's cylinder and pair weights: the radius of a lane that
+    /// keeps the clearance, what hit one that does not.
     pub(super) fn batch_radii(
         &self,
         q: &[F4],
@@ -92,8 +92,8 @@ impl CollisionWorld {
         self.batch_radii_lanes::<true>(q, need, weights, pair_weights, scratch)
     }
 
-    /// The batch; `AVX2` only from [`Self::batch_radii_avx2`], where the ball screen uses
-    /// AVX2 instructions directly.
+    /// The batch; `AVX2` only from [`Self::batch_radii_avx2`], where the sphere screens use
+    /// AVX2 instructions directly (`lanes::shorter_mask`).
     #[inline(always)]
     fn batch_radii_lanes<const AVX2: bool>(
         &self,

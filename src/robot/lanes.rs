@@ -1,8 +1,10 @@
 //! Four configurations side by side: f64 lanes, and the chain's frames in them.
 //!
 //! Plain arrays and element-wise loops: inlined into a caller compiled for AVX2 (chosen at run
-//! time, see `collision::batch`) they become four-wide instructions, elsewhere two-wide. There
-//! are no fused multiply-adds, so every lane has the same bits either way.
+//! time, see `collision::batch`) they become four-wide instructions, elsewhere two-wide; only
+//! the sphere screen ([`shorter_mask`]) is written in AVX2 instructions, as the compiler paired
+//! its coordinates instead. There are no fused multiply-adds, so every lane has the same bits
+//! either way.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
