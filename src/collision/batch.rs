@@ -62,7 +62,8 @@ impl CollisionWorld {
             // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
             return unsafe { self.batch_radii_avx2(q, need, weights, pair_weights, scratch) };
         }
-        self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch)
+        // SAFETY: without AVX2 the lanes need nothing of the CPU.
+        unsafe { self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch) }
     }
 
     /// [`Self::batch_radii`] without AVX2 whatever the CPU has, for the tests that hold the
@@ -76,7 +77,8 @@ impl CollisionWorld {
         pair_weights: &[f64],
         scratch: &mut BatchScratch,
     ) -> [Result<f64, LaneHit>; LANES] {
-        self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch)
+        // SAFETY: without AVX2 the lanes need nothing of the CPU.
+        unsafe { self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch) }
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -89,13 +91,17 @@ impl CollisionWorld {
         pair_weights: &[f64],
         scratch: &mut BatchScratch,
     ) -> [Result<f64, LaneHit>; LANES] {
-        self.batch_radii_lanes::<true>(q, need, weights, pair_weights, scratch)
+        // SAFETY: this function runs only where the CPU has AVX2 (`batch_radii` checks).
+        unsafe { self.batch_radii_lanes::<true>(q, need, weights, pair_weights, scratch) }
     }
 
-    /// The batch; `AVX2` only from [`Self::batch_radii_avx2`], where the sphere screens use
-    /// AVX2 instructions directly (`lanes::shorter_mask`).
+    /// The batch; with `AVX2` the sphere screens use AVX2 instructions directly
+    /// (`lanes::shorter_mask`), inlined into [`Self::batch_radii_avx2`].
+    ///
+    /// # Safety
+    /// With `AVX2` the CPU must have AVX2.
     #[inline(always)]
-    fn batch_radii_lanes<const AVX2: bool>(
+    unsafe fn batch_radii_lanes<const AVX2: bool>(
         &self,
         q: &[F4],
         need: F4,
@@ -131,7 +137,8 @@ impl CollisionWorld {
                         let offset = lanes::sub(centre, cylinder.centre);
                         let bound = nearest + reach + F4::splat(ball.radius);
                         // One test for the four lanes, without a branch per lane.
-                        if lanes::shorter_mask::<AVX2>(offset, bound) == 0 {
+                        // SAFETY: this function's own contract.
+                        if unsafe { lanes::shorter_mask::<AVX2>(offset, bound) } == 0 {
                             continue;
                         }
                         let distance =
@@ -150,7 +157,7 @@ impl CollisionWorld {
                 for (lane, m) in margin.0.into_iter().enumerate() {
                     // Ties go to the lower index, as in `static_margins` (this loop runs
                     // backwards).
-                    if m < 0.0 && worst[lane].is_none_or(|(_, w)| m <= w) {
+                    if m < 0.0 && worst[lane].is_none_or(|(_, least)| m <= least) {
                         worst[lane] = Some((k, m));
                         collides[lane] = true;
                     }
@@ -174,14 +181,16 @@ impl CollisionWorld {
                 };
             let apart = enough + F4::splat(slot_a.bounding_radius() + slot_b.bounding_radius());
             let offset = lanes::sub(ca.centre, cb.centre);
-            let near = lanes::shorter_mask::<AVX2>(offset, apart);
+            // SAFETY: this function's own contract.
+            let near = unsafe { lanes::shorter_mask::<AVX2>(offset, apart) };
             if near == 0 {
                 continue;
             }
             let far = [0, 1, 2, 3].map(|lane| near & (1 << lane) == 0);
             let capsule = segment_distance(ca, slot_a.length, cb, slot_b.length)
                 - F4::splat(slot_a.radius + slot_b.radius);
-            let mut margin = F4::select(far, enough - clearance, capsule - clearance);
+            // Read only in the lanes that are not far.
+            let mut margin = capsule - clearance;
             for lane in 0..LANES {
                 // A lane that already collides has its contact.
                 if far[lane] || collides[lane] || capsule.0[lane] >= self.clearance() {

@@ -77,9 +77,10 @@ impl EdgeReport {
 /// radius there from these and its own weights, without checking `q` again: a search's edges
 /// start at tree nodes, which the edges that made them already checked.
 ///
-/// A margin is measured only as far as its own edge needed (see `free_radius`), so it can be
-/// below the true one: an edge that moves a cylinder faster than the measuring edge did gets
-/// a smaller start radius than a fresh check would give, and may need more splits (one the
+/// A margin is measured only as far as its own edge needed (see `free_radius`: no farther than
+/// the radius that edge could use, which the other cylinders may already have lowered), so it
+/// can be below the true one: an edge that moves a cylinder faster than the measuring edge did
+/// gets a smaller start radius than a fresh check would give, and may need more splits (one the
 /// measuring edge did not move at all has margin 0 here). They belong to the world that
 /// measured them; only [`EdgeScratch::end_margins`] makes them.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,8 +139,9 @@ pub struct EdgeScratch {
 }
 
 impl EdgeScratch {
-    /// The margins at `q` if it is exactly where the last edge these buffers proved free
-    /// ended; `None` otherwise.
+    /// The margins at `q` if it is exactly where the last edge these buffers checked ended and
+    /// that end checked free (the edge itself may still have collided between); `None`
+    /// otherwise.
     pub fn end_margins(&self, q: &[f64]) -> Option<ConfigMargins> {
         (self.end_valid && self.end_q == q).then(|| ConfigMargins {
             q: self.end_q.clone(),
@@ -188,7 +190,8 @@ impl CollisionWorld {
         )
     }
 
-    /// Proves a joint-space curve free over the parameter interval `span`.
+    /// Proves a joint-space curve free over the parameter interval `span` (`span[0] ≤
+    /// span[1]`).
     ///
     /// `config_at(s, q)` appends the configuration at parameter s to the empty `q`;
     /// `weights[k]` must bound how far solid cylinder k moves per unit of s anywhere on the
@@ -264,6 +267,7 @@ impl CollisionWorld {
         scratch.end_valid = false;
         scratch.checks = 0;
         let [s0, s1] = span;
+        debug_assert!(s0 <= s1, "spans run forwards");
         let whole = s1 - s0;
         let min_interval = MIN_INTERVAL * whole.abs().max(f64::MIN_POSITIVE);
         let verdict = 'search: {
@@ -338,27 +342,26 @@ impl CollisionWorld {
         }
     }
 
-    /// Free radii of the points `(s, need)` of one round (at most [`LANES`]), checked
-    /// together; the contact of the one with the smallest s that collides ends the round.
+    /// Free radii of the [`LANES`] points `(s, need)` of one round, checked together; the
+    /// contact of the one with the smallest s that collides ends the round.
     fn check_round(
         &self,
         round: &[(f64, f64)],
         config_at: &mut impl FnMut(f64, &mut Vec<f64>),
         scratch: &mut EdgeScratch,
     ) -> Result<[f64; LANES], (f64, Contact)> {
-        debug_assert!(!round.is_empty() && round.len() <= LANES);
-        // Spare lanes repeat the last point: they cost nothing extra and are not read.
-        let point = |lane: usize| round[lane.min(round.len() - 1)];
+        // `cover` spreads every lane over the open intervals.
+        debug_assert_eq!(round.len(), LANES);
         scratch.lane_q.resize(self.robot().dof(), F4::default());
-        for lane in 0..LANES {
+        for (lane, &(s, _)) in round.iter().enumerate() {
             scratch.q.clear();
-            config_at(point(lane).0, &mut scratch.q);
+            config_at(s, &mut scratch.q);
             for (joint, value) in scratch.lane_q.iter_mut().zip(&scratch.q) {
                 joint.0[lane] = *value;
             }
         }
-        scratch.checks += round.len() as u32;
-        let need = F4([point(0).1, point(1).1, point(2).1, point(3).1]);
+        scratch.checks += LANES as u32;
+        let need = F4([round[0].1, round[1].1, round[2].1, round[3].1]);
         let found = self.batch_radii(
             &scratch.lane_q,
             need,
@@ -368,7 +371,7 @@ impl CollisionWorld {
         );
         let mut radii = [0.0; LANES];
         let mut hits: Vec<(f64, usize, LaneHit)> = Vec::new();
-        for (lane, found) in found.into_iter().enumerate().take(round.len()) {
+        for (lane, found) in found.into_iter().enumerate() {
             match found {
                 Ok(r) => radii[lane] = r,
                 Err(hit) => hits.push((round[lane].0, lane, hit)),
@@ -376,8 +379,8 @@ impl CollisionWorld {
         }
         hits.sort_by(|x, y| x.0.total_cmp(&y.0));
         for (s, lane, hit) in hits {
-            // Without a contact (see `lane_contact`) the lane keeps radius 0: it covers
-            // nothing, and the cover goes on around it.
+            // `lane_contact` has none only in a world with neither obstacles nor floor, where
+            // no static margin is below 0; the lane would keep radius 0 and cover nothing.
             if let Some(contact) = self.lane_contact(hit, lane, &scratch.batch) {
                 return Err((s, contact));
             }
@@ -477,7 +480,7 @@ mod tests {
     use crate::scene::{BUILTIN_SCENES, builtin_scene};
 
     /// Random rounds on every built-in scene, with the physical world and balls only: each
-    /// lane of the batch gives the reference `free_radius`'s verdict, its radius to rounding,
+    /// lane of the batch gives the reference `free_radius`'s verdict, its radius to 1e-12,
     /// and where it collides the same contact; without AVX2 the batch gives the same bits.
     #[test]
     fn the_batch_gives_the_reference_radii_and_contacts() {
@@ -542,7 +545,7 @@ mod tests {
                         scratch.margins.resize(world.cylinder_count(), 0.0);
                         match (found[lane], world.free_radius(&mut scratch, need.0[lane])) {
                             (Ok(r), Ok(want)) => {
-                                assert!((r - want).abs() <= 1e-9, "{name}: {r} vs {want}");
+                                assert!((r - want).abs() <= 1e-12, "{name}: {r} vs {want}");
                                 free += 1;
                             }
                             (Err(hit), Err(want)) => {
@@ -556,7 +559,7 @@ mod tests {
                                 };
                                 assert_eq!(kind(&got), kind(&want), "{name}: {got:?} vs {want:?}");
                                 assert!(
-                                    (got.distance() - want.distance()).abs() <= 1e-9,
+                                    (got.distance() - want.distance()).abs() <= 1e-12,
                                     "{name}: {got:?} vs {want:?}"
                                 );
                                 kinds[kind(&got).0] += 1;
@@ -574,5 +577,40 @@ mod tests {
             "{free} free, {colliding} colliding"
         );
         assert!(kinds.iter().all(|&n| n > 50), "contacts by kind: {kinds:?}");
+    }
+
+    /// A round's points for an uncovered interval lie in order inside the part its ends'
+    /// radii leave uncovered, and each measures at least as far as both its neighbouring
+    /// intervals are long, so a point whose radius reaches its need covers them alone.
+    #[test]
+    fn spread_points_lie_in_the_gap_and_measure_their_neighbours() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..2000 {
+            let a = rng.random_range(0.0..0.5);
+            let b = a + rng.random_range(1e-6..0.5);
+            let ra = rng.random_range(0.0..0.45) * (b - a);
+            let rb = rng.random_range(0.0..0.45) * (b - a);
+            let n = rng.random_range(1..=LANES);
+            let mut round = Vec::new();
+            spread((a, ra, b, rb), n, &mut round);
+            assert_eq!(round.len(), n);
+            let knots: Vec<f64> = [a]
+                .into_iter()
+                .chain(round.iter().map(|p| p.0))
+                .chain([b])
+                .collect();
+            for (m, &(s, need)) in round.iter().enumerate() {
+                assert!(
+                    s > a + ra - 1e-15 && s < b - rb + 1e-15,
+                    "{s} outside the gap"
+                );
+                let (before, after) = (knots[m + 1] - knots[m], knots[m + 2] - knots[m + 1]);
+                assert!(before > 0.0 && after > 0.0, "points in order");
+                assert!(
+                    need >= before && need >= after,
+                    "{need} < {before} or {after}"
+                );
+            }
+        }
     }
 }

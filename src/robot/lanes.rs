@@ -126,14 +126,17 @@ impl Neg for F4 {
 /// A bit per lane (lane i at bit i) where `offset` is shorter than `bound`.
 ///
 /// With `AVX2` the comparison runs in AVX2 instructions: written lane-wise it became two-wide
-/// code with the coordinates paired instead of the lanes (measured). It must be set only
-/// where the CPU has AVX2, in code compiled for it (see `collision::batch`). The same
-/// operations in the same order either way, so the same bits.
+/// code with the coordinates paired instead of the lanes (measured); inline it into code
+/// compiled for AVX2 (see `collision::batch`). The same operations in the same order either
+/// way, so the same bits.
+///
+/// # Safety
+/// With `AVX2` the CPU must have AVX2; without it there is no requirement.
 #[inline(always)]
-pub fn shorter_mask<const AVX2: bool>(offset: V4, bound: F4) -> u32 {
+pub unsafe fn shorter_mask<const AVX2: bool>(offset: V4, bound: F4) -> u32 {
     #[cfg(target_arch = "x86_64")]
     if AVX2 {
-        // SAFETY: the caller sets `AVX2` only where the CPU has it.
+        // SAFETY: this function's own contract.
         return unsafe { avx2::shorter_mask(offset, bound) };
     }
     let slack = dot(offset, offset) - bound * bound;
