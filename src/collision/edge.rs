@@ -476,6 +476,7 @@ mod tests {
 
     use super::*;
     use crate::collision::WorldOptions;
+    use crate::collision::distance::CYLINDER_DISTANCE_TOLERANCE;
     use crate::robot::Convention;
     use crate::scene::{BUILTIN_SCENES, builtin_scene};
 
@@ -558,8 +559,14 @@ mod tests {
                                     Contact::SelfPair(p) => (2, p.cylinders),
                                 };
                                 assert_eq!(kind(&got), kind(&want), "{name}: {got:?} vs {want:?}");
+                                // A self pair's distance is GJK's, good to its tolerance; the
+                                // others are closed forms.
+                                let tolerance = match got {
+                                    Contact::SelfPair(_) => CYLINDER_DISTANCE_TOLERANCE,
+                                    _ => 1e-12,
+                                };
                                 assert!(
-                                    (got.distance() - want.distance()).abs() <= 1e-12,
+                                    (got.distance() - want.distance()).abs() <= tolerance,
                                     "{name}: {got:?} vs {want:?}"
                                 );
                                 kinds[kind(&got).0] += 1;
