@@ -132,6 +132,10 @@ pub struct EdgeScratch {
     joint_rates: Vec<f64>,
     q: Vec<f64>,
     queue: VecDeque<(f64, f64, f64, f64)>,
+    /// The cover's open intervals and a round's points, kept for their capacity: two
+    /// allocations per edge were a tenth of a short edge's proof (measured).
+    open: Vec<(f64, f64, f64, f64)>,
+    round: Vec<(f64, f64)>,
     /// A round's configurations, joint by joint in lanes.
     lane_q: Vec<F4>,
     batch: BatchScratch,
@@ -290,9 +294,10 @@ impl CollisionWorld {
             scratch.end_valid = true;
             scratch.queue.clear();
             scratch.queue.push_back((s0, r0, s1, r1));
-            let mut open = Vec::with_capacity(LANES);
-            let mut round = Vec::with_capacity(LANES);
-            loop {
+            // Taken out of the scratch for the loop, so that it can lend the rest.
+            let mut open = std::mem::take(&mut scratch.open);
+            let mut round = std::mem::take(&mut scratch.round);
+            let verdict = 'rounds: loop {
                 open.clear();
                 while open.len() < LANES {
                     let Some((a, ra, b, rb)) = scratch.queue.pop_front() else {
@@ -302,12 +307,12 @@ impl CollisionWorld {
                         continue;
                     }
                     if b - a < min_interval || scratch.checks >= MAX_CHECKS {
-                        break 'search EdgeVerdict::Unproven { s: 0.5 * (a + b) };
+                        break 'rounds EdgeVerdict::Unproven { s: 0.5 * (a + b) };
                     }
                     open.push((a, ra, b, rb));
                 }
                 if open.is_empty() {
-                    break 'search EdgeVerdict::Free;
+                    break 'rounds EdgeVerdict::Free;
                 }
                 // One interval left whose uncovered part is shorter than its ends' radii: one
                 // configuration in the middle of that part most likely covers it, and a round
@@ -319,7 +324,7 @@ impl CollisionWorld {
                     let need = (mid - a).max(b - mid);
                     let rm = match self.radius_at(mid, need, &mut config_at, scratch) {
                         Ok(r) => r,
-                        Err(contact) => break 'search EdgeVerdict::Collides { s: mid, contact },
+                        Err(contact) => break 'rounds EdgeVerdict::Collides { s: mid, contact },
                     };
                     scratch.queue.push_back((a, ra, mid, rm));
                     scratch.queue.push_back((mid, rm, b, rb));
@@ -333,7 +338,7 @@ impl CollisionWorld {
                 }
                 let radii = match self.check_round(&round, &mut config_at, scratch) {
                     Ok(radii) => radii,
-                    Err((s, contact)) => break 'search EdgeVerdict::Collides { s, contact },
+                    Err((s, contact)) => break 'rounds EdgeVerdict::Collides { s, contact },
                 };
                 let mut lane = 0;
                 for (i, &(a, ra, b, rb)) in open.iter().enumerate() {
@@ -346,7 +351,10 @@ impl CollisionWorld {
                     }
                     scratch.queue.push_back((last.0, last.1, b, rb));
                 }
-            }
+            };
+            scratch.open = open;
+            scratch.round = round;
+            verdict
         };
         EdgeReport {
             verdict,

@@ -93,6 +93,9 @@ impl CollisionWorld {
     /// is nearer, a lower bound that says what its user needs. Every contact closer than the
     /// clearance is still found exactly, so the worst contact is the same whenever one
     /// collides (ties go to the lower index either way).
+    // Inlined: the check's hot loop, and a call per check and cylinder cost a tenth of a short
+    // edge's proof once a second caller (`batch`) stopped the compiler inlining it (measured).
+    #[inline(always)]
     pub(super) fn static_margins(
         &self,
         cylinders: &[PosedCylinder],
@@ -157,6 +160,7 @@ impl CollisionWorld {
     /// The exact nearest active obstacle of cylinder `k` nearer than `limit`. Obstacles whose
     /// bounding spheres are already farther than the best so far (or the limit) are skipped
     /// without the exact distance.
+    #[inline(always)]
     pub(super) fn nearest_obstacle(
         &self,
         k: usize,
