@@ -132,8 +132,8 @@ pub struct EdgeScratch {
     joint_rates: Vec<f64>,
     q: Vec<f64>,
     queue: VecDeque<(f64, f64, f64, f64)>,
-    /// The cover's open intervals and a round's points, kept for their capacity: two
-    /// allocations per edge were a tenth of a short edge's proof (measured).
+    /// The cover's open intervals and a round's points, kept for their capacity so that an
+    /// edge allocates nothing.
     open: Vec<(f64, f64, f64, f64)>,
     round: Vec<(f64, f64)>,
     /// A round's configurations, joint by joint in lanes.

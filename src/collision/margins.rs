@@ -93,8 +93,9 @@ impl CollisionWorld {
     /// is nearer, a lower bound that says what its user needs. Every contact closer than the
     /// clearance is still found exactly, so the worst contact is the same whenever one
     /// collides (ties go to the lower index either way).
-    // Inlined: the check's hot loop, and a call per check and cylinder cost a tenth of a short
-    // edge's proof once a second caller (`batch`) stopped the compiler inlining it (measured).
+    // Inlined: the check's hot loop. Once a second caller (`batch`) stopped the compiler
+    // inlining it, a short edge's proof was a fifth slower (criterion `prove_edge_seed_free`)
+    // and a search 4 % slower balls-only.
     #[inline(always)]
     pub(super) fn static_margins(
         &self,
