@@ -13,10 +13,8 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::contact::{Contact, FloorDistance, SelfDistance};
-use super::distance::{
-    cylinder_cylinder_bounds, cylinder_cylinder_distance, cylinder_floor_height,
-};
+use super::contact::{Contact, SelfDistance};
+use super::distance::{cylinder_cylinder_bounds, cylinder_cylinder_distance};
 use super::shapes::{Obstacle, PosedCylinder};
 use super::world::CollisionWorld;
 use crate::robot::lanes::{self, F4, LANES, LanePose, V4};
@@ -66,21 +64,6 @@ impl CollisionWorld {
         unsafe { self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch) }
     }
 
-    /// [`Self::batch_radii`] without AVX2 whatever the CPU has, for the tests that hold the
-    /// two to the same bits.
-    #[cfg(test)]
-    pub(super) fn batch_radii_portable(
-        &self,
-        q: &[F4],
-        need: F4,
-        weights: &[f64],
-        pair_weights: &[f64],
-        scratch: &mut BatchScratch,
-    ) -> [Result<f64, LaneHit>; LANES] {
-        // SAFETY: without AVX2 the lanes need nothing of the CPU.
-        unsafe { self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch) }
-    }
-
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn batch_radii_avx2(
@@ -96,12 +79,13 @@ impl CollisionWorld {
     }
 
     /// The batch; with `AVX2` the sphere screens use AVX2 instructions directly
-    /// (`lanes::shorter_mask`), inlined into [`Self::batch_radii_avx2`].
+    /// (`lanes::shorter_mask`), inlined into [`Self::batch_radii_avx2`]. Without it, whatever
+    /// the CPU has, for the tests that hold the two to the same bits.
     ///
     /// # Safety
     /// With `AVX2` the CPU must have AVX2.
     #[inline(always)]
-    unsafe fn batch_radii_lanes<const AVX2: bool>(
+    pub(super) unsafe fn batch_radii_lanes<const AVX2: bool>(
         &self,
         q: &[F4],
         need: F4,
@@ -222,7 +206,8 @@ impl CollisionWorld {
 
     /// The contact behind lane `lane`'s hit in the last batch `scratch` holds, measured one
     /// lane at a time by the reference's functions on the lane's poses (only the contact a
-    /// caller reports is measured); `None` only where [`Self::static_contact`] says so.
+    /// caller reports is measured). `None` only for a cylinder against a world with neither
+    /// obstacles nor floor, where no static margin is below 0.
     pub(super) fn lane_contact(
         &self,
         hit: LaneHit,
@@ -234,7 +219,9 @@ impl CollisionWorld {
             posed(&scratch.cylinders[c], lane, slot.length, slot.radius)
         };
         match hit {
-            LaneHit::Static(k) => self.static_contact(k, &cylinder(k)),
+            // Measured all the way: its nearest obstacle or the floor, as `static_margins`
+            // reports it.
+            LaneHit::Static(k) => self.static_margin(k, &cylinder(k), f64::INFINITY).1,
             LaneHit::Pair(index) => {
                 let [a, b] = self.pairs()[index].cylinders;
                 Some(Contact::SelfPair(SelfDistance {
@@ -245,38 +232,13 @@ impl CollisionWorld {
         }
     }
 
-    /// The contact of cylinder `k` posed as `cylinder`, whose static margin is below 0: its
-    /// nearest obstacle or the floor, whichever is nearer, as `static_margins` reports it;
-    /// `None` in a world with neither, where no margin is below 0.
-    fn static_contact(&self, k: usize, cylinder: &PosedCylinder) -> Option<Contact> {
-        let slot = &self.slots()[k];
-        let nearest = match self.fixed_nearest(k) {
-            Some(fixed) => fixed,
-            None => self.nearest_obstacle(k, cylinder, f64::INFINITY),
-        };
-        let floor = self
-            .options()
-            .floor
-            .filter(|_| !slot.is_static())
-            .map(|z| cylinder_floor_height(cylinder, z));
-        Some(match (nearest, floor) {
-            (Some(pair), Some(height)) if height >= pair.distance => Contact::Obstacle(pair),
-            (_, Some(height)) => Contact::Floor(FloorDistance {
-                cylinder: k,
-                height,
-            }),
-            (Some(pair), None) => Contact::Obstacle(pair),
-            (None, None) => return None,
-        })
-    }
-
     /// Every cylinder posed in each lane into `scratch.cylinders`.
     #[inline(always)]
     fn pose_lanes(&self, q: &[F4], scratch: &mut BatchScratch) {
         let robot = self.robot();
         scratch.frames.resize(robot.dof(), LanePose::default());
-        robot.fk_lanes(self.twists(), q, &mut scratch.frames);
         let base = LanePose::splat(&robot.base);
+        robot.fk_lanes(&base, self.twists(), q, &mut scratch.frames);
         scratch
             .cylinders
             .resize(self.cylinder_count(), LaneCylinder::default());

@@ -200,8 +200,9 @@ impl CollisionWorld {
     /// `config_at(s, q)` appends the configuration at parameter s to the empty `q`;
     /// `weights[k]` must bound how far solid cylinder k moves per unit of s anywhere on the
     /// interval (metres per unit; as in the module comment, a bound on the solid's motion).
-    /// The cover argument of the module comment then applies unchanged: an edge is the case `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1]. Self pairs
-    /// use `weights[a] + weights[b]`; [`Self::prove_curve_by_joint_rates`] is tighter.
+    /// The cover argument of the module comment then applies unchanged: an edge is the case
+    /// `weights[k] = Σ_j |b_j − a_j| R_kj` on [0, 1]. Self pairs use `weights[a] +
+    /// weights[b]`; [`Self::prove_curve_by_joint_rates`] is tighter.
     pub fn prove_curve(
         &self,
         span: [f64; 2],
@@ -273,7 +274,7 @@ impl CollisionWorld {
         let [s0, s1] = span;
         debug_assert!(s0 <= s1, "spans run forwards");
         let whole = s1 - s0;
-        let min_interval = MIN_INTERVAL * whole.abs().max(f64::MIN_POSITIVE);
+        let min_interval = MIN_INTERVAL * whole.max(f64::MIN_POSITIVE);
         let verdict = 'search: {
             // A radius counts only up to the length of the intervals it ends (see
             // `free_radius`).
@@ -567,13 +568,16 @@ mod tests {
                         &mut scratch.batch,
                     );
                     let mut portable_scratch = BatchScratch::default();
-                    let portable = world.batch_radii_portable(
-                        &scratch.lane_q,
-                        need,
-                        &scratch.weights,
-                        &scratch.pair_weights,
-                        &mut portable_scratch,
-                    );
+                    // SAFETY: without AVX2 the lanes need nothing of the CPU.
+                    let portable = unsafe {
+                        world.batch_radii_lanes::<false>(
+                            &scratch.lane_q,
+                            need,
+                            &scratch.weights,
+                            &scratch.pair_weights,
+                            &mut portable_scratch,
+                        )
+                    };
                     assert_eq!(found, portable, "{name}: the same bits without AVX2");
                     for (lane, config) in configs.iter().enumerate() {
                         scratch.q.clone_from(config);

@@ -104,7 +104,6 @@ impl CollisionWorld {
         reach: Reach,
     ) -> Option<Contact> {
         let clearance = self.clearance();
-        let floor = self.options().floor;
         let count = cylinders.len();
         let mut worst: Option<(Contact, f64, usize)> = None;
         // The free radius so far: the smallest margin over weight of the cylinders measured.
@@ -116,33 +115,14 @@ impl CollisionWorld {
             Reach::Radius { .. } => count - 1 - i,
         });
         for k in order {
-            let (cylinder, slot) = (&cylinders[k], &self.slots()[k]);
+            let cylinder = &cylinders[k];
             let limit = match reach {
                 Reach::All => f64::INFINITY,
                 Reach::Radius { need, weights } => {
                     clearance + need.min(radius.max(0.0)) * weights[k]
                 }
             };
-            // A cylinder no joint moves is where it was when the world found its nearest
-            // obstacle.
-            let nearest = match self.fixed_nearest(k) {
-                Some(fixed) => fixed.filter(|pair| pair.distance < limit),
-                None => self.nearest_obstacle(k, cylinder, limit),
-            };
-            let mut contact = nearest.map(Contact::Obstacle);
-            let mut least = contact.map_or(limit - clearance, |c| c.distance() - clearance);
-            if let Some(z) = floor
-                && !slot.is_static()
-            {
-                let height = cylinder_floor_height(cylinder, z);
-                if height - clearance < least {
-                    least = height - clearance;
-                    contact = Some(Contact::Floor(FloorDistance {
-                        cylinder: k,
-                        height,
-                    }));
-                }
-            }
+            let (least, contact) = self.static_margin(k, cylinder, limit);
             margins[k] = least;
             if let Reach::Radius { weights, .. } = reach
                 && weights[k] > 0.0
@@ -156,6 +136,40 @@ impl CollisionWorld {
             }
         }
         worst.map(|(c, ..)| c)
+    }
+
+    /// Cylinder `k`'s margin against the static world, measured as far as `limit` (at least
+    /// the clearance; see [`Self::static_margins`]), and its nearest contact there: the
+    /// nearest obstacle, or the floor where it is nearer.
+    #[inline(always)]
+    pub(super) fn static_margin(
+        &self,
+        k: usize,
+        cylinder: &PosedCylinder,
+        limit: f64,
+    ) -> (f64, Option<Contact>) {
+        let clearance = self.clearance();
+        // A cylinder no joint moves is where it was when the world found its nearest
+        // obstacle.
+        let nearest = match self.fixed_nearest(k) {
+            Some(fixed) => fixed.filter(|pair| pair.distance < limit),
+            None => self.nearest_obstacle(k, cylinder, limit),
+        };
+        let mut contact = nearest.map(Contact::Obstacle);
+        let mut least = contact.map_or(limit - clearance, |c| c.distance() - clearance);
+        if let Some(z) = self.options().floor
+            && !self.slots()[k].is_static()
+        {
+            let height = cylinder_floor_height(cylinder, z);
+            if height - clearance < least {
+                least = height - clearance;
+                contact = Some(Contact::Floor(FloorDistance {
+                    cylinder: k,
+                    height,
+                }));
+            }
+        }
+        (least, contact)
     }
 
     /// The exact nearest active obstacle of cylinder `k` nearer than `limit`. Obstacles whose

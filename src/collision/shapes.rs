@@ -51,10 +51,16 @@ impl PosedCylinder {
     /// check); both round within an ulp.
     #[inline]
     pub fn bounding_sphere(&self) -> (Point3<f64>, f64) {
-        let half = 0.5 * self.length;
         (
-            self.base + self.axis * half,
-            (half * half + self.radius * self.radius).sqrt(),
+            self.base + self.axis * (0.5 * self.length),
+            enclosing_radius(self.length, self.radius),
         )
     }
+}
+
+/// The radius of the smallest sphere enclosing a cylinder of this length and radius.
+#[inline]
+pub(super) fn enclosing_radius(length: f64, radius: f64) -> f64 {
+    let half = 0.5 * length;
+    (half * half + radius * radius).sqrt()
 }

@@ -5,7 +5,7 @@ use nalgebra::Point3;
 
 use super::contact::PairDistance;
 use super::self_pairs::{self, CheckedPair, axis_frame, chain_length, reach};
-use super::shapes::{Ball, Obstacle, PosedCylinder};
+use super::shapes::{Ball, Obstacle, PosedCylinder, enclosing_radius};
 use crate::robot::{Axis, Convention, Pose, Robot};
 
 /// What besides the obstacles the robot must keep the clearance from.
@@ -50,8 +50,7 @@ impl CylinderSlot {
     /// The radius of the smallest sphere enclosing the cylinder (see
     /// [`PosedCylinder::bounding_sphere`]).
     pub fn bounding_radius(&self) -> f64 {
-        let half = 0.5 * self.length;
-        (half * half + self.radius * self.radius).sqrt()
+        enclosing_radius(self.length, self.radius)
     }
 }
 

@@ -255,13 +255,20 @@ impl LanePose {
 impl Robot {
     /// [`Robot::fk_into_with_twists`] of four configurations at once: `q[j]` holds joint j's
     /// angle in each lane, `frames` gets T_w_1 .. T_w_n. Equal to the one-at-a-time frames
-    /// to rounding (the products are summed in another order).
+    /// to rounding (the products are summed in another order). `base` is the robot's base
+    /// pose in every lane ([`LanePose::splat`]), which the caller also needs for the cylinders
+    /// on the base.
     #[inline(always)]
-    pub fn fk_lanes(&self, twists: &[(f64, f64)], q: &[F4], frames: &mut [LanePose]) {
+    pub fn fk_lanes(
+        &self,
+        base: &LanePose,
+        twists: &[(f64, f64)],
+        q: &[F4],
+        frames: &mut [LanePose],
+    ) {
         debug_assert_eq!(q.len(), self.links.len());
         // Two joints' lanes fill one call of the eight-lane sines.
         const JOINTS_PER_CALL: usize = trig::LANES / LANES;
-        let base = LanePose::splat(&self.base);
         for first in (0..self.links.len()).step_by(JOINTS_PER_CALL) {
             let joints = first..(first + JOINTS_PER_CALL).min(self.links.len());
             let mut thetas = [0.0; trig::LANES];
@@ -277,7 +284,7 @@ impl Robot {
                 let (rotation, translation) =
                     self.link_lanes(&self.links[joint], twists[joint], st, ct);
                 let (before, after) = frames.split_at_mut(joint);
-                let parent = before.last().unwrap_or(&base);
+                let parent = before.last().unwrap_or(base);
                 parent.then_into(&rotation, translation, &mut after[0]);
             }
         }

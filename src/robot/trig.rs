@@ -52,15 +52,12 @@ pub(super) fn sin_cos(theta: f64) -> (f64, f64) {
 
 /// [`sin_cos`] of each angle: the sines, then the cosines.
 pub(super) fn sin_cos_lanes(thetas: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
-    if !thetas.iter().all(|&t| reducible(t)) {
-        return beyond_reduction(thetas);
-    }
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
         return unsafe { lanes_avx2(thetas) };
     }
-    lanes(thetas)
+    sin_cos_lanes_inline(thetas)
 }
 
 /// [`sin_cos_lanes`] inlined into its caller, which chooses the instruction set (see
@@ -85,7 +82,7 @@ fn reducible(theta: f64) -> bool {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn lanes_avx2(thetas: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
-    lanes(thetas)
+    sin_cos_lanes_inline(thetas)
 }
 
 #[inline(always)]
