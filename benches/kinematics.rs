@@ -1,15 +1,16 @@
 //! FK, the configuration check against 4, 12 and 50 balls (the 12-ball one also with the
-//! physical world: floor, column, self pairs), a 128×128 C-space slice of the seed scene (the
+//! physical world: floor, column, self pairs; and 64 random configurations one at a time
+//! against four at a time), a 128×128 C-space slice of the seed scene (the
 //! whole model, in parallel), and IK (closed form and numeric).
 
 use std::hint::black_box;
 
-use armviz::collision::{Ball, CollisionWorld, Scratch, WorldOptions, balls};
+use armviz::collision::{BATCH, Ball, BatchScratch, CollisionWorld, Scratch, WorldOptions, balls};
 use armviz::robot::ik::{NumericIkOptions, solve_numeric};
 use armviz::robot::{Pose, solve_ik};
 use armviz::scene::{builtin_robot, builtin_scene};
 use armviz::view::CSpaceSlice;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -24,6 +25,50 @@ fn random_balls(n: usize, rng: &mut ChaCha8Rng) -> Vec<Ball> {
             radius: rng.random_range(0.03..0.1),
         })
         .collect()
+}
+
+/// The same 64 random configurations checked one at a time and four at a time; criterion
+/// reports configurations per second.
+fn bench_batch(c: &mut Criterion, world: &CollisionWorld, suffix: &str) {
+    // Their own stream, so the balls of the other benches stay as they were.
+    let mut rng = ChaCha8Rng::seed_from_u64(64);
+    let limits = world.robot().limits();
+    let configs: Vec<Vec<f64>> = (0..64)
+        .map(|_| {
+            limits
+                .iter()
+                .map(|[lo, hi]| rng.random_range(*lo..*hi))
+                .collect()
+        })
+        .collect();
+    let mut group = c.benchmark_group(format!("is_free_64_configs_12_balls{suffix}"));
+    group.throughput(Throughput::Elements(configs.len() as u64));
+    let mut scratch = Scratch::default();
+    group.bench_function("alone", |b| {
+        b.iter(|| {
+            configs
+                .iter()
+                .filter(|q| world.is_free(black_box(q), &mut scratch))
+                .count()
+        })
+    });
+    let mut batch = BatchScratch::default();
+    group.bench_function("batched", |b| {
+        b.iter(|| {
+            configs
+                .chunks_exact(BATCH)
+                .map(|four| {
+                    let lanes = std::array::from_fn(|lane| four[lane].as_slice());
+                    world
+                        .are_free(black_box(lanes), &mut batch)
+                        .iter()
+                        .filter(|free| **free)
+                        .count()
+                })
+                .sum::<usize>()
+        })
+    });
+    group.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -55,6 +100,9 @@ fn bench(c: &mut Criterion) {
             c.bench_function(&format!("is_free_{n}_balls{suffix}"), |b| {
                 b.iter(|| world.is_free(black_box(&q), &mut scratch))
             });
+            if n == 12 {
+                bench_batch(c, world, suffix);
+            }
         }
     }
 

@@ -36,14 +36,42 @@ pub(super) enum LaneHit {
     Pair(usize),
 }
 
-/// Reusable buffers for [`CollisionWorld::batch_radii`].
+/// Configurations [`CollisionWorld::are_free`] checks at once.
+pub const BATCH: usize = LANES;
+
+/// Reusable buffers for the batch ([`CollisionWorld::are_free`]), one per thread.
 #[derive(Debug, Clone, Default)]
-pub(super) struct BatchScratch {
+pub struct BatchScratch {
     frames: Vec<LanePose>,
     cylinders: Vec<LaneCylinder>,
+    /// [`CollisionWorld::are_free`]'s configurations, joint by joint in lanes.
+    lane_q: Vec<F4>,
+    /// Zero weights for [`CollisionWorld::are_free`]: no motion, so no radius to measure.
+    zeros: Vec<f64>,
 }
 
 impl CollisionWorld {
+    /// [`Self::is_free`] of four configurations at once, lane by lane: the batch with zero
+    /// weights, which measures nothing beyond the clearance. The decisions are `is_free`'s
+    /// but for rounding (≈1e-15 m) of a distance within that much of the clearance.
+    pub fn are_free(&self, configs: [&[f64]; BATCH], scratch: &mut BatchScratch) -> [bool; BATCH] {
+        let dof = self.robot().dof();
+        let mut lane_q = std::mem::take(&mut scratch.lane_q);
+        lane_q.clear();
+        lane_q.extend((0..dof).map(|joint| F4(configs.map(|q| q[joint]))));
+        let mut zeros = std::mem::take(&mut scratch.zeros);
+        zeros.resize(self.cylinder_count().max(self.pairs().len()), 0.0);
+        let radii = self.batch_radii(
+            &lane_q,
+            F4::splat(0.0),
+            &zeros[..self.cylinder_count()],
+            &zeros[..self.pairs().len()],
+            scratch,
+        );
+        (scratch.lane_q, scratch.zeros) = (lane_q, zeros);
+        radii.map(|r| r.is_ok())
+    }
+
     /// `free_radius` of four configurations (`q[j]`: joint j in each lane), each up to its
     /// lane of `need`, with the edge's cylinder and pair weights: the radius of a lane that
     /// keeps the clearance, what hit one that does not.
@@ -318,5 +346,49 @@ fn posed(cylinder: &LaneCylinder, lane: usize, length: f64, radius: f64) -> Pose
         axis: Vector3::from(at(cylinder.axis)),
         length,
         radius,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::collision::{Scratch, WorldOptions};
+    use crate::scene::{BUILTIN_SCENES, builtin_scene};
+
+    /// Random configurations on every built-in scene, with the physical world and balls only:
+    /// each lane of `are_free` decides as `is_free` does, and both decisions are common.
+    #[test]
+    fn the_batched_check_decides_as_is_free() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut seen = [0; 2];
+        for (name, _) in BUILTIN_SCENES {
+            let scene = builtin_scene(name).expect("built in");
+            for options in [WorldOptions::PHYSICAL, WorldOptions::BALLS_ONLY] {
+                let world = scene.collision_world().with_world(options);
+                let limits = world.robot().limits();
+                let (mut scratch, mut batch) = (Scratch::default(), BatchScratch::default());
+                for _ in 0..500 {
+                    let configs = [(); BATCH].map(|_| {
+                        limits
+                            .iter()
+                            .map(|[lo, hi]| rng.random_range(*lo..*hi))
+                            .collect::<Vec<f64>>()
+                    });
+                    let found = world.are_free(configs.each_ref().map(Vec::as_slice), &mut batch);
+                    for (config, free) in configs.iter().zip(found) {
+                        assert_eq!(
+                            free,
+                            world.is_free(config, &mut scratch),
+                            "{name}: {config:?}"
+                        );
+                        seen[usize::from(free)] += 1;
+                    }
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n > 2000), "colliding, free: {seen:?}");
     }
 }

@@ -12,6 +12,7 @@ mod self_pairs;
 mod shapes;
 mod world;
 
+pub use batch::{BATCH, BatchScratch};
 pub use check::CheckReport;
 pub use contact::{Contact, FloorDistance, PairDistance, SelfDistance};
 pub use coverage::{Uncovered, fit_cylinders_to_links, uncovered_links};

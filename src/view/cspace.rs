@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 
-use crate::collision::{CollisionWorld, Scratch};
+use crate::collision::{BATCH, BatchScratch, CollisionWorld};
 use crate::robot::Robot;
 
 /// The largest side of a slice, cells: a million checks, about a second on two cores.
@@ -70,17 +70,28 @@ impl CSpaceSlice {
     ) -> Self {
         assert!(i != j && (1..=MAX_SLICE_SIZE).contains(&size));
         let plane = SlicePlane::new(world.robot(), i, j);
-        let free = (0..size * size)
+        let cells = size * size;
+        // Four cells a time through the batched check; past the last cell the lanes repeat it.
+        let batches: Vec<[bool; BATCH]> = (0..cells.div_ceil(BATCH))
             .into_par_iter()
             .map_init(
-                || (Scratch::default(), base_q.to_vec()),
-                |(scratch, q), cell| {
-                    q[i] = plane.cell_centre(0, cell % size, size);
-                    q[j] = plane.cell_centre(1, cell / size, size);
-                    world.is_free(q, scratch)
+                || {
+                    (
+                        BatchScratch::default(),
+                        [(); BATCH].map(|_| base_q.to_vec()),
+                    )
+                },
+                |(scratch, configs), batch| {
+                    for (lane, q) in configs.iter_mut().enumerate() {
+                        let cell = (batch * BATCH + lane).min(cells - 1);
+                        q[i] = plane.cell_centre(0, cell % size, size);
+                        q[j] = plane.cell_centre(1, cell / size, size);
+                    }
+                    world.are_free(configs.each_ref().map(Vec::as_slice), scratch)
                 },
             )
             .collect();
+        let free = batches.into_iter().flatten().take(cells).collect();
         Self { plane, size, free }
     }
 

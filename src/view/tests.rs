@@ -188,14 +188,15 @@ fn a_marked_step_poses_the_arm_at_its_extension() {
 fn a_slice_cell_is_free_exactly_when_the_full_check_finds_no_collision() {
     let (scene, _, _) = seed();
     let world = scene.collision_world();
-    let slice = CSpaceSlice::compute(&world, &scene.start, 1, 2, 12);
-    assert_eq!(slice.free.len(), 144);
+    // 13 × 13: not a whole number of the batch's four cells.
+    let slice = CSpaceSlice::compute(&world, &scene.start, 1, 2, 13);
+    assert_eq!(slice.free.len(), 169);
     let mut seen = [false, false];
-    for row in 0..12 {
-        for column in 0..12 {
+    for row in 0..13 {
+        for column in 0..13 {
             let mut q = scene.start.clone();
-            q[1] = slice.plane.cell_centre(0, column, 12);
-            q[2] = slice.plane.cell_centre(1, row, 12);
+            q[1] = slice.plane.cell_centre(0, column, 13);
+            q[2] = slice.plane.cell_centre(1, row, 13);
             let free = !world.check(&q).collides();
             assert_eq!(slice.is_free(row, column), free, "cell ({row}, {column})");
             seen[usize::from(free)] = true;
