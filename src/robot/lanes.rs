@@ -259,7 +259,7 @@ impl Robot {
     /// pose in every lane ([`LanePose::splat`]), which the caller also needs for the cylinders
     /// on the base.
     #[inline(always)]
-    pub fn fk_lanes(
+    pub(crate) fn fk_lanes(
         &self,
         base: &LanePose,
         twists: &[(f64, f64)],

@@ -30,7 +30,9 @@ pub use cartesian::{
 };
 pub use min_jerk::min_jerk;
 pub use min_snap::{JointLimits, MinSnapOptions, min_snap};
-pub use poly::{MAX_SAMPLES, PiecewisePoly, Sample, check_sample_count, sample_times};
+pub use poly::{
+    MAX_SAMPLE_VALUES, MAX_SAMPLES, PiecewisePoly, Sample, check_sample_count, sample_times,
+};
 pub use proof::{
     Retiming, Smoothed, SmoothingOptions, TrajectoryProof, prove_trajectory, smooth_proven,
 };
@@ -57,7 +59,7 @@ pub enum TrajError {
         got: usize,
         expected: usize,
     },
-    /// A number outside its domain, e.g. "durations[2] = -1 must be > 0".
+    /// A number outside its domain, e.g. `durations[2] = -1 must be > 0`.
     #[error("{what} = {value} must be {requirement}")]
     Invalid {
         what: String,
