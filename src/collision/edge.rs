@@ -31,7 +31,7 @@ use nalgebra::Point3;
 
 use super::batch::{BatchScratch, LaneHit};
 use super::contact::{Contact, SelfDistance};
-use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds, cylinder_cylinder_distance};
+use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds};
 use super::margins::Reach;
 use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, Scratch};
@@ -246,10 +246,7 @@ impl CollisionWorld {
                 .map(|(j, r)| r * self.motion_radius(k, j))
                 .sum::<f64>()
         }));
-        scratch.pair_weights.clear();
-        scratch
-            .pair_weights
-            .extend(self.pairs().iter().map(|pair| pair.weight(rates)));
+        self.pair_radii().weights(rates, &mut scratch.pair_weights);
     }
 
     /// The cover search over `span`, with `scratch.weights` already set; `start_radius`, the
@@ -475,11 +472,14 @@ impl CollisionWorld {
                 }
                 continue;
             }
-            let (lower, _) = cylinder_cylinder_bounds(ca, cb, enough, clearance);
+            // Not stopped once it proves the pair collides: the contact needs the distance,
+            // and a bracket left to converge is `cylinder_cylinder_distance`'s own run (the
+            // same iterations, the same bits) rather than a second one from the start.
+            let (lower, _) = cylinder_cylinder_bounds(ca, cb, enough, f64::NEG_INFINITY);
             if lower < clearance {
                 return Err(Contact::SelfPair(SelfDistance {
                     cylinders: [a, b],
-                    distance: cylinder_cylinder_distance(ca, cb),
+                    distance: lower,
                 }));
             }
             scratch.pair_margins.push(lower - clearance);
@@ -495,13 +495,21 @@ impl CollisionWorld {
 /// across the part its ends' radii leave uncovered, each measuring as far as its longer
 /// neighbouring interval (so the first point alone can reach back to `a`).
 fn spread((a, ra, b, rb): (f64, f64, f64, f64), n: usize, round: &mut Vec<(f64, f64)>) {
-    let (from, to) = (a + ra, b - rb);
-    let at = |m: usize| match m {
-        0 => a,
-        m if m == n + 1 => b,
-        m => from + (to - from) * (m as f64 / (n + 1) as f64),
-    };
-    round.extend((1..=n).map(|m| (at(m), (at(m) - at(m - 1)).max(at(m + 1) - at(m)))));
+    debug_assert!((1..=LANES).contains(&n));
+    // One division and the knots on the stack: a closure per knot with a division each cost
+    // 4 % of a balls-only search (perf).
+    let (from, step) = (a + ra, ((b - rb) - (a + ra)) / (n + 1) as f64);
+    let mut knots = [b; LANES + 2];
+    knots[0] = a;
+    for (m, knot) in knots.iter_mut().enumerate().take(n + 1).skip(1) {
+        *knot = from + step * m as f64;
+    }
+    round.extend(
+        knots
+            .windows(3)
+            .take(n)
+            .map(|w| (w[1], (w[1] - w[0]).max(w[2] - w[1]))),
+    );
 }
 
 #[cfg(test)]

@@ -26,6 +26,7 @@
 
 use super::distance::cylinder_cylinder_distance;
 use super::world::CollisionWorld;
+use crate::robot::lanes::{F4, LANES};
 use crate::robot::{Convention, Robot};
 
 /// A checked pair and the radii of its motion bound.
@@ -50,7 +51,6 @@ impl CheckedPair {
     /// for every pair of every edge). The upper sums sit on the stack for chains of fewer than
     /// `ON_STACK` joints.
     pub fn weight(&self, delta: &[f64]) -> f64 {
-        const ON_STACK: usize = 16;
         let moving = &delta[self.first_joint..self.first_joint + self.upper_radius.len()];
         if moving.len() < ON_STACK {
             self.weight_with(moving, &mut [0.0; ON_STACK][..=moving.len()])
@@ -77,6 +77,85 @@ impl CheckedPair {
         least
     }
 }
+
+/// The checked pairs' radii padded to every joint of the chain (0 where a joint does not move
+/// the pair), four pairs side by side, so that [`PairRadii::weights`] bounds every pair at once:
+/// an edge needs all its pairs' weights, and one call per pair was a thirteenth of a search
+/// with the world (perf). The padding changes no bit: a padded joint adds an exact 0 to each
+/// sum, and its splits give the value of the first or last split of the pair's own joints.
+#[derive(Debug, Clone, Default)]
+pub(super) struct PairRadii {
+    pairs: usize,
+    dof: usize,
+    /// `lower[group * dof + joint]`: Ra of that joint for the group's four pairs.
+    lower: Vec<F4>,
+    upper: Vec<F4>,
+}
+
+impl PairRadii {
+    pub fn new(pairs: &[CheckedPair], dof: usize) -> Self {
+        let groups = pairs.len().div_ceil(LANES);
+        let (mut lower, mut upper) = (
+            vec![F4::default(); groups * dof],
+            vec![F4::default(); groups * dof],
+        );
+        for (index, pair) in pairs.iter().enumerate() {
+            let (group, lane) = (index / LANES, index % LANES);
+            for (i, (l, u)) in pair.lower_radius.iter().zip(&pair.upper_radius).enumerate() {
+                let at = group * dof + pair.first_joint + i;
+                (lower[at].0[lane], upper[at].0[lane]) = (*l, *u);
+            }
+        }
+        Self {
+            pairs: pairs.len(),
+            dof,
+            lower,
+            upper,
+        }
+    }
+
+    /// [`CheckedPair::weight`] of every pair, in order, into `out`, bit for bit.
+    pub fn weights(&self, delta: &[f64], out: &mut Vec<f64>) {
+        debug_assert_eq!(delta.len(), self.dof);
+        out.clear();
+        if self.dof == 0 {
+            out.resize(self.pairs, 0.0);
+            return;
+        }
+        for (lower, upper) in self
+            .lower
+            .chunks_exact(self.dof)
+            .zip(self.upper.chunks_exact(self.dof))
+        {
+            // The upper sums of every split from the last joint back, then the lower sums
+            // forward, as `weight_with` adds them.
+            let mut suffix = [F4::default(); ON_STACK + 1];
+            let mut on_heap = Vec::new();
+            let suffix = if self.dof <= ON_STACK {
+                &mut suffix[..=self.dof]
+            } else {
+                on_heap.resize(self.dof + 1, F4::default());
+                &mut on_heap[..]
+            };
+            let mut by_upper = F4::splat(0.0);
+            for j in (0..self.dof).rev() {
+                by_upper = by_upper + F4::splat(delta[j]) * upper[j];
+                suffix[j] = by_upper;
+            }
+            let mut by_lower = F4::splat(0.0);
+            let mut least = suffix[0];
+            for j in 0..self.dof {
+                by_lower = by_lower + F4::splat(delta[j]) * lower[j];
+                least = least.min(by_lower + suffix[j + 1]);
+            }
+            out.extend_from_slice(&least.0);
+        }
+        out.truncate(self.pairs);
+    }
+}
+
+/// Chains up to this many joints keep their sums on the stack.
+const ON_STACK: usize = 16;
 
 /// The 1-based frame whose origin lies on joint `joint`'s axis (0 is the base).
 pub(super) fn axis_frame(convention: Convention, joint: usize) -> usize {
@@ -159,4 +238,55 @@ pub(super) fn checked_pairs(world: &CollisionWorld, allowed: &[[usize; 2]]) -> V
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use crate::collision::WorldOptions;
+    use crate::robot::Convention;
+    use crate::robot::lanes::LANES;
+    use crate::scene::{BUILTIN_SCENES, builtin_scene};
+
+    /// On every built-in robot, and the seed's read as standard DH, the padded table gives
+    /// each pair's own weight bit for bit, rates of 0 included.
+    #[test]
+    fn the_table_of_pair_radii_gives_each_pairs_weight() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut compared = 0;
+        for (name, _) in BUILTIN_SCENES {
+            let scene = builtin_scene(name).expect("built in");
+            let mut standard = scene.robot.clone();
+            standard.convention = Convention::Standard;
+            for robot in [scene.robot.clone(), standard] {
+                let world = crate::collision::CollisionWorld::new(robot, Vec::new(), &[], 0.01)
+                    .with_world(WorldOptions::PHYSICAL);
+                assert!(
+                    world.pairs().len() > LANES,
+                    "{name}: more than one group of lanes"
+                );
+                let mut weights = Vec::new();
+                for _ in 0..200 {
+                    let rates: Vec<f64> = (0..world.robot().dof())
+                        .map(|_| {
+                            if rng.random_bool(0.2) {
+                                0.0
+                            } else {
+                                rng.random_range(0.0..2.0)
+                            }
+                        })
+                        .collect();
+                    world.pair_radii().weights(&rates, &mut weights);
+                    assert_eq!(weights.len(), world.pairs().len());
+                    for (pair, w) in world.pairs().iter().zip(&weights) {
+                        assert_eq!(w.to_bits(), pair.weight(&rates).to_bits(), "{name}");
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert!(compared > 10_000, "{compared}");
+    }
 }

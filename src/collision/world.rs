@@ -4,7 +4,7 @@
 use nalgebra::Point3;
 
 use super::contact::PairDistance;
-use super::self_pairs::{self, CheckedPair, axis_frame, chain_length, reach};
+use super::self_pairs::{self, CheckedPair, PairRadii, axis_frame, chain_length, reach};
 use super::shapes::{Ball, Obstacle, PosedCylinder, enclosing_radius};
 use crate::robot::{Axis, Convention, Pose, Robot};
 
@@ -89,6 +89,8 @@ pub struct CollisionWorld {
     allowed: Vec<[usize; 2]>,
     /// The checked self pairs; empty when self-collision is off.
     pairs: Vec<CheckedPair>,
+    /// Their motion-bound radii side by side, for every edge's pair weights.
+    pair_radii: PairRadii,
 }
 
 impl CollisionWorld {
@@ -119,6 +121,7 @@ impl CollisionWorld {
             options: WorldOptions::BALLS_ONLY,
             allowed: Vec::new(),
             pairs: Vec::new(),
+            pair_radii: PairRadii::default(),
         };
         world.fixed_nearest = world.nearest_to_fixed();
         world
@@ -134,6 +137,7 @@ impl CollisionWorld {
             self.allowed.clear();
             self.pairs.clear();
         }
+        self.pair_radii = PairRadii::new(&self.pairs, self.robot.dof());
         self
     }
 
@@ -228,6 +232,10 @@ impl CollisionWorld {
 
     pub(super) fn pairs(&self) -> &[CheckedPair] {
         &self.pairs
+    }
+
+    pub(super) fn pair_radii(&self) -> &PairRadii {
+        &self.pair_radii
     }
 
     /// Poses every cylinder at `q` into `scratch`.

@@ -4,7 +4,7 @@
 use super::config::PlannerConfig;
 use super::events::{NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, steer};
+use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, steer_into};
 use crate::collision::CollisionWorld;
 
 /// The two trees of a bidirectional search, their nodes kept in the run's log.
@@ -32,7 +32,13 @@ pub(super) fn connect_trees(
     ];
     trees[0].insert(start, roots[0]);
     trees[1].insert(goal, roots[1]);
+    // Kept across iterations: the configurations an iteration steers between.
     let mut sample = Vec::with_capacity(dof);
+    let (mut q_near, mut q_new, mut q_step) = (
+        Vec::with_capacity(dof),
+        Vec::with_capacity(dof),
+        Vec::with_capacity(dof),
+    );
     let mut joined: Option<(u32, u32)> = None;
     let mut active = 0usize;
 
@@ -40,12 +46,13 @@ pub(super) fn connect_trees(
         if !run.tick() {
             break;
         }
-        let other_root = run.log.node(roots[1 - active] as usize).to_vec();
+        let other_root = run.log.node(roots[1 - active] as usize);
         run.sampler
-            .biased(config.effective_goal_bias(), &other_root, &mut sample);
+            .biased(config.effective_goal_bias(), other_root, &mut sample);
         let (near, _) = trees[active].nearest(&sample).expect("trees have roots");
-        let q_near = run.log.node(near as usize).to_vec();
-        let (q_new, _) = steer(&q_near, &sample, config.range);
+        q_near.clear();
+        q_near.extend_from_slice(run.log.node(near as usize));
+        steer_into(&q_near, &sample, config.range, &mut q_new);
         let refusal = if q_new == q_near {
             Some(Refusal::Degenerate)
         } else {
@@ -65,8 +72,12 @@ pub(super) fn connect_trees(
         let other = 1 - active;
         let (mut tip, _) = trees[other].nearest(&q_new).expect("trees have roots");
         loop {
-            let q_tip = run.log.node(tip as usize).to_vec();
-            let (q_step, arrived) = steer(&q_tip, &q_new, config.range);
+            let arrived = steer_into(
+                run.log.node(tip as usize),
+                &q_new,
+                config.range,
+                &mut q_step,
+            );
             if !run.prover.edge_from(&run.log, tip, &q_step).is_free() {
                 break;
             }

@@ -132,7 +132,58 @@ impl NearestIndex {
         if self.items.len() <= LINEAR_BELOW {
             return self.nearest_linear(q);
         }
-        self.nearest_k(q, 1, f64::INFINITY).into_iter().next()
+        // The cell offsets on the stack: a search asks once or twice an iteration.
+        const ON_STACK: usize = 16;
+        let mut best = (f64::INFINITY, u32::MAX);
+        if self.dof <= ON_STACK {
+            self.nearest_one_in(0, q, 0.0, &mut [0.0; ON_STACK][..self.dof], &mut best);
+        } else {
+            self.nearest_one_in(0, q, 0.0, &mut vec![0.0; self.dof], &mut best);
+        }
+        Some((self.items[best.1 as usize], best.0))
+    }
+
+    /// [`Self::nearest_k_in`] for k = 1 without its list: `best` is (squared distance, slot),
+    /// ties to the lower slot as there.
+    fn nearest_one_in(
+        &self,
+        at: usize,
+        q: &[f64],
+        cell_distance: f64,
+        offsets: &mut [f64],
+        best: &mut (f64, u32),
+    ) {
+        match &self.nodes[at] {
+            KdNode::Leaf(slots) => {
+                for &s in slots {
+                    let d = self.distance_sq(s, q);
+                    if d < best.0 || (d == best.0 && s < best.1) {
+                        *best = (d, s);
+                    }
+                }
+            }
+            KdNode::Split {
+                dim,
+                value,
+                left,
+                right,
+            } => {
+                let gap = q[*dim] - value;
+                let (first, second) = if gap < 0.0 {
+                    (*left, *right)
+                } else {
+                    (*right, *left)
+                };
+                self.nearest_one_in(first, q, cell_distance, offsets, best);
+                let old = offsets[*dim];
+                let far_distance = cell_distance - old * old + gap * gap;
+                if far_distance <= best.0 {
+                    offsets[*dim] = gap;
+                    self.nearest_one_in(second, q, far_distance, offsets, best);
+                    offsets[*dim] = old;
+                }
+            }
+        }
     }
 
     /// The `k` nearest items within `radius` of `q`, nearest first (ties by insertion order).

@@ -127,17 +127,25 @@ pub fn distance(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
-/// `from` moved toward `to` by at most `range`; `true` when it reached `to`.
-pub(super) fn steer(from: &[f64], to: &[f64], range: f64) -> (Vec<f64>, bool) {
+/// `from` moved toward `to` by at most `range`, written to `out`; `true` when it reached `to`.
+/// Into a buffer the caller keeps: a search steers once or twice an iteration.
+pub(super) fn steer_into(from: &[f64], to: &[f64], range: f64, out: &mut Vec<f64>) -> bool {
+    out.clear();
     let d = distance(from, to);
     if d <= range {
-        return (to.to_vec(), true);
+        out.extend_from_slice(to);
+        return true;
     }
     let t = range / d;
-    (
-        from.iter().zip(to).map(|(a, b)| a + t * (b - a)).collect(),
-        false,
-    )
+    out.extend(from.iter().zip(to).map(|(a, b)| a + t * (b - a)));
+    false
+}
+
+/// [`steer_into`] a new vector.
+pub(super) fn steer(from: &[f64], to: &[f64], range: f64) -> (Vec<f64>, bool) {
+    let mut out = Vec::with_capacity(from.len());
+    let arrived = steer_into(from, to, range, &mut out);
+    (out, arrived)
 }
 
 /// Counters of one query; times are measured by the caller.
