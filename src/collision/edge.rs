@@ -238,14 +238,7 @@ impl CollisionWorld {
     /// `scratch.weights` and `scratch.pair_weights` from `scratch.joint_rates`.
     fn weights_from_joint_rates(&self, scratch: &mut EdgeScratch) {
         let rates = &scratch.joint_rates;
-        scratch.weights.clear();
-        scratch.weights.extend((0..self.cylinder_count()).map(|k| {
-            rates
-                .iter()
-                .enumerate()
-                .map(|(j, r)| r * self.motion_radius(k, j))
-                .sum::<f64>()
-        }));
+        self.cylinder_weights(rates, &mut scratch.weights);
         self.pair_radii().weights(rates, &mut scratch.pair_weights);
     }
 

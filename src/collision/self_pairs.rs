@@ -26,7 +26,7 @@
 
 use super::distance::cylinder_cylinder_distance;
 use super::world::CollisionWorld;
-use crate::robot::lanes::{F4, LANES};
+use crate::robot::lanes::{self, F4};
 use crate::robot::{Convention, Robot};
 
 /// A checked pair and the radii of its motion bound.
@@ -94,23 +94,22 @@ pub(super) struct PairRadii {
 
 impl PairRadii {
     pub fn new(pairs: &[CheckedPair], dof: usize) -> Self {
-        let groups = pairs.len().div_ceil(LANES);
-        let (mut lower, mut upper) = (
-            vec![F4::default(); groups * dof],
-            vec![F4::default(); groups * dof],
-        );
-        for (index, pair) in pairs.iter().enumerate() {
-            let (group, lane) = (index / LANES, index % LANES);
-            for (i, (l, u)) in pair.lower_radius.iter().zip(&pair.upper_radius).enumerate() {
-                let at = group * dof + pair.first_joint + i;
-                (lower[at].0[lane], upper[at].0[lane]) = (*l, *u);
-            }
-        }
+        let padded = |radii: fn(&CheckedPair) -> &[f64]| -> Vec<Vec<f64>> {
+            pairs
+                .iter()
+                .map(|pair| {
+                    let mut row = vec![0.0; dof];
+                    let own = radii(pair);
+                    row[pair.first_joint..pair.first_joint + own.len()].copy_from_slice(own);
+                    row
+                })
+                .collect()
+        };
         Self {
             pairs: pairs.len(),
             dof,
-            lower,
-            upper,
+            lower: lanes::rows_side_by_side(&padded(|p| &p.lower_radius), dof),
+            upper: lanes::rows_side_by_side(&padded(|p| &p.upper_radius), dof),
         }
     }
 
@@ -250,10 +249,10 @@ mod tests {
     use crate::robot::lanes::LANES;
     use crate::scene::{BUILTIN_SCENES, builtin_scene};
 
-    /// On every built-in robot, and the seed's read as standard DH, the padded table gives
-    /// each pair's own weight bit for bit, rates of 0 included.
+    /// On every built-in robot, and the seed's read as standard DH, the tables side by side
+    /// give each cylinder's and each pair's own weight bit for bit, rates of 0 included.
     #[test]
-    fn the_table_of_pair_radii_gives_each_pairs_weight() {
+    fn the_tables_of_radii_give_each_weight_bit_for_bit() {
         let mut rng = ChaCha8Rng::seed_from_u64(8);
         let mut compared = 0;
         for (name, _) in BUILTIN_SCENES {
@@ -278,6 +277,15 @@ mod tests {
                             }
                         })
                         .collect();
+                    world.cylinder_weights(&rates, &mut weights);
+                    assert_eq!(weights.len(), world.cylinder_count());
+                    for (k, w) in weights.iter().enumerate() {
+                        let mut one = 0.0;
+                        for (j, rate) in rates.iter().enumerate() {
+                            one += rate * world.motion_radius(k, j);
+                        }
+                        assert_eq!(w.to_bits(), one.to_bits(), "{name}: cylinder {k}");
+                    }
                     world.pair_radii().weights(&rates, &mut weights);
                     assert_eq!(weights.len(), world.pairs().len());
                     for (pair, w) in world.pairs().iter().zip(&weights) {

@@ -6,6 +6,7 @@ use nalgebra::Point3;
 use super::contact::PairDistance;
 use super::self_pairs::{self, CheckedPair, PairRadii, axis_frame, chain_length, reach};
 use super::shapes::{Ball, Obstacle, PosedCylinder, enclosing_radius};
+use crate::robot::lanes::{self, F4};
 use crate::robot::{Axis, Convention, Pose, Robot};
 
 /// What besides the obstacles the robot must keep the clearance from.
@@ -84,6 +85,9 @@ pub struct CollisionWorld {
     /// at most |dq| times that; 0 where joint j does not move the solid (see `motion_radii`:
     /// a housing's points turn about its own axis, the solid stays).
     motion_radius: Vec<Vec<f64>>,
+    /// The same radii four cylinders side by side, `[group * dof + joint]`, for every edge's
+    /// cylinder weights ([`Self::cylinder_weights`]).
+    motion_lanes: Vec<F4>,
     options: WorldOptions,
     /// The robot's pairs that are not checked (derived or from the robot file).
     allowed: Vec<[usize; 2]>,
@@ -108,7 +112,8 @@ impl CollisionWorld {
             })
             .collect();
         let active = active_obstacles(&obstacles, ignored);
-        let motion_radius = slots.iter().map(|s| motion_radii(&robot, s)).collect();
+        let motion_radius: Vec<Vec<f64>> = slots.iter().map(|s| motion_radii(&robot, s)).collect();
+        let motion_lanes = lanes::rows_side_by_side(&motion_radius, robot.dof());
         let mut world = Self {
             fixed_nearest: Vec::new(),
             twists: robot.twist_sin_cos(),
@@ -118,6 +123,7 @@ impl CollisionWorld {
             active,
             clearance,
             motion_radius,
+            motion_lanes,
             options: WorldOptions::BALLS_ONLY,
             allowed: Vec::new(),
             pairs: Vec::new(),
@@ -183,6 +189,27 @@ impl CollisionWorld {
     /// the field's comment). A bound on the motion of solids, not of every point.
     pub fn motion_radius(&self, cylinder: usize, joint: usize) -> f64 {
         self.motion_radius[cylinder][joint]
+    }
+
+    /// Each cylinder's `Σ_j rates[j] motion_radius(k, j)` into `out`, summed over j in order as
+    /// one cylinder at a time would (the same bits), four cylinders at once.
+    pub(super) fn cylinder_weights(&self, rates: &[f64], out: &mut Vec<f64>) {
+        let dof = self.robot.dof();
+        out.clear();
+        if dof == 0 {
+            out.resize(self.slots.len(), 0.0);
+            return;
+        }
+        for group in self.motion_lanes.chunks_exact(dof) {
+            let sum = group
+                .iter()
+                .zip(rates)
+                .fold(F4::splat(0.0), |sum, (radii, &rate)| {
+                    sum + F4::splat(rate) * *radii
+                });
+            out.extend_from_slice(&sum.0);
+        }
+        out.truncate(self.slots.len());
     }
 
     /// The same world with another obstacle set (the indices of `ignored` refer to it).

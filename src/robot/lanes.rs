@@ -206,6 +206,20 @@ pub fn splat_point(p: [f64; 3]) -> V4 {
     p.map(F4::splat)
 }
 
+/// Rows of up to `width` values laid out [`LANES`] rows side by side: entry `[group * width +
+/// column]` holds column `column` of rows `group * LANES ..`, zeros past a row's end and past
+/// the last row. For tables a loop reads a group at a time (motion radii per cylinder or pair).
+pub fn rows_side_by_side(rows: &[Vec<f64>], width: usize) -> Vec<F4> {
+    let mut lanes = vec![F4::default(); rows.len().div_ceil(LANES) * width];
+    for (index, row) in rows.iter().enumerate() {
+        debug_assert!(row.len() <= width);
+        for (column, value) in row.iter().enumerate() {
+            lanes[(index / LANES) * width + column].0[index % LANES] = *value;
+        }
+    }
+    lanes
+}
+
 /// A rigid transform per configuration: `rotation[row][column]` and the translation.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct LanePose {
