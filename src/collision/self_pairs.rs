@@ -83,7 +83,7 @@ impl CheckedPair {
 /// an edge needs all its pairs' weights, and one call per pair was a thirteenth of a search
 /// with the world (perf). The padding changes no bit: a padded joint adds an exact 0 to each
 /// sum, and its splits give the value of the first or last split of the pair's own joints.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub(super) struct PairRadii {
     pairs: usize,
     dof: usize,

@@ -114,6 +114,8 @@ impl CollisionWorld {
         let active = active_obstacles(&obstacles, ignored);
         let motion_radius: Vec<Vec<f64>> = slots.iter().map(|s| motion_radii(&robot, s)).collect();
         let motion_lanes = lanes::rows_side_by_side(&motion_radius, robot.dof());
+        // No checked pairs until `with_world` asks for self-collision.
+        let pair_radii = PairRadii::new(&[], robot.dof());
         let mut world = Self {
             fixed_nearest: Vec::new(),
             twists: robot.twist_sin_cos(),
@@ -127,7 +129,7 @@ impl CollisionWorld {
             options: WorldOptions::BALLS_ONLY,
             allowed: Vec::new(),
             pairs: Vec::new(),
-            pair_radii: PairRadii::default(),
+            pair_radii,
         };
         world.fixed_nearest = world.nearest_to_fixed();
         world
