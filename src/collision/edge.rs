@@ -489,8 +489,8 @@ impl CollisionWorld {
 /// neighbouring interval (so the first point alone can reach back to `a`).
 fn spread((a, ra, b, rb): (f64, f64, f64, f64), n: usize, round: &mut Vec<(f64, f64)>) {
     debug_assert!((1..=LANES).contains(&n));
-    // One division and the knots on the stack: a closure per knot with a division each cost
-    // 4 % of a balls-only search (perf).
+    // One division, and the knots on the stack rather than a closure that divided for each
+    // of them (perf of `armviz bench`, shortening included: 4 % of the samples, then 2.7 %).
     let (from, step) = (a + ra, ((b - rb) - (a + ra)) / (n + 1) as f64);
     let mut knots = [b; LANES + 2];
     knots[0] = a;

@@ -121,21 +121,20 @@ impl PairRadii {
             out.resize(self.pairs, 0.0);
             return;
         }
+        let (mut on_stack, mut on_heap) = ([F4::default(); ON_STACK + 1], Vec::new());
+        let suffix = if self.dof <= ON_STACK {
+            &mut on_stack[..=self.dof]
+        } else {
+            on_heap.resize(self.dof + 1, F4::default());
+            &mut on_heap[..]
+        };
         for (lower, upper) in self
             .lower
             .chunks_exact(self.dof)
             .zip(self.upper.chunks_exact(self.dof))
         {
             // The upper sums of every split from the last joint back, then the lower sums
-            // forward, as `weight_with` adds them.
-            let mut suffix = [F4::default(); ON_STACK + 1];
-            let mut on_heap = Vec::new();
-            let suffix = if self.dof <= ON_STACK {
-                &mut suffix[..=self.dof]
-            } else {
-                on_heap.resize(self.dof + 1, F4::default());
-                &mut on_heap[..]
-            };
+            // forward, as `weight_with` adds them (the last entry stays the empty sum).
             let mut by_upper = F4::splat(0.0);
             for j in (0..self.dof).rev() {
                 by_upper = by_upper + F4::splat(delta[j]) * upper[j];
