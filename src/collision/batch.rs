@@ -359,13 +359,15 @@ mod tests {
     use crate::scene::{BUILTIN_SCENES, builtin_scene};
 
     /// Random configurations on every built-in scene, with the physical world and balls only:
-    /// each lane of `are_free` decides as `is_free` does, and both decisions are common.
+    /// each lane of `are_free` decides as `is_free` does; both decisions are common, and so are
+    /// configurations that only the floor or the arm itself blocks.
     #[test]
     fn the_batched_check_decides_as_is_free() {
         let mut rng = ChaCha8Rng::seed_from_u64(21);
-        let mut seen = [0; 2];
+        let (mut seen, mut blocked_by_the_world) = ([0; 2], 0);
         for (name, _) in BUILTIN_SCENES {
             let scene = builtin_scene(name).expect("built in");
+            let balls_only = scene.collision_world().with_world(WorldOptions::BALLS_ONLY);
             for options in [WorldOptions::PHYSICAL, WorldOptions::BALLS_ONLY] {
                 let world = scene.collision_world().with_world(options);
                 let limits = world.robot().limits();
@@ -385,10 +387,14 @@ mod tests {
                             "{name}: {config:?}"
                         );
                         seen[usize::from(free)] += 1;
+                        if !free && balls_only.is_free(config, &mut scratch) {
+                            blocked_by_the_world += 1;
+                        }
                     }
                 }
             }
         }
         assert!(seen.iter().all(|&n| n > 2000), "colliding, free: {seen:?}");
+        assert!(blocked_by_the_world > 500, "{blocked_by_the_world}");
     }
 }

@@ -221,7 +221,8 @@ impl CollisionWorld {
 
     /// Proves a joint-space curve free over `span` when joint j changes by at most
     /// `joint_rates[j]` per unit of s anywhere on it; the weights of cylinders and self pairs
-    /// follow as for an edge.
+    /// follow as for an edge. A rate that is not a finite number ≥ 0 bounds nothing, so such a
+    /// curve is reported unproven at `span[0]` without a check.
     pub fn prove_curve_by_joint_rates(
         &self,
         span: [f64; 2],
@@ -229,6 +230,15 @@ impl CollisionWorld {
         joint_rates: &[f64],
         scratch: &mut EdgeScratch,
     ) -> EdgeReport {
+        // The weight tables multiply every rate by the radii of joints that do not move a
+        // solid (0): an infinite rate would make that NaN, which no weight test catches.
+        if !joint_rates.iter().all(|r| r.is_finite() && *r >= 0.0) {
+            scratch.end_valid = false;
+            return EdgeReport {
+                verdict: EdgeVerdict::Unproven { s: span[0] },
+                checks: 0,
+            };
+        }
         scratch.joint_rates.clear();
         scratch.joint_rates.extend_from_slice(joint_rates);
         self.weights_from_joint_rates(scratch);
@@ -488,21 +498,13 @@ impl CollisionWorld {
 /// across the part its ends' radii leave uncovered, each measuring as far as its longer
 /// neighbouring interval (so the first point alone can reach back to `a`).
 fn spread((a, ra, b, rb): (f64, f64, f64, f64), n: usize, round: &mut Vec<(f64, f64)>) {
-    debug_assert!((1..=LANES).contains(&n));
-    // One division, and the knots on the stack rather than a closure that divided for each
-    // of them (perf of `armviz bench`, shortening included: 4 % of the samples, then 2.7 %).
-    let (from, step) = (a + ra, ((b - rb) - (a + ra)) / (n + 1) as f64);
-    let mut knots = [b; LANES + 2];
-    knots[0] = a;
-    for (m, knot) in knots.iter_mut().enumerate().take(n + 1).skip(1) {
-        *knot = from + step * m as f64;
-    }
-    round.extend(
-        knots
-            .windows(3)
-            .take(n)
-            .map(|w| (w[1], (w[1] - w[0]).max(w[2] - w[1]))),
-    );
+    let (from, to) = (a + ra, b - rb);
+    let at = |m: usize| match m {
+        0 => a,
+        m if m == n + 1 => b,
+        m => from + (to - from) * (m as f64 / (n + 1) as f64),
+    };
+    round.extend((1..=n).map(|m| (at(m), (at(m) - at(m - 1)).max(at(m + 1) - at(m)))));
 }
 
 #[cfg(test)]
@@ -657,6 +659,33 @@ mod tests {
                     "{need} < {before} or {after}"
                 );
             }
+        }
+    }
+
+    /// Rates that bound nothing prove nothing, and leave no end margins behind.
+    #[test]
+    fn a_curve_whose_rates_bound_nothing_is_unproven() {
+        let scene = builtin_scene("seed").expect("built in");
+        let world = scene.collision_world();
+        let mut scratch = EdgeScratch::default();
+        let start = scene.start.clone();
+        let end: Vec<f64> = start.iter().map(|q| q + 0.01).collect();
+        assert!(world.prove_edge(&start, &end, &mut scratch).is_free());
+        assert!(scratch.end_margins(&end).is_some());
+        for bad in [f64::INFINITY, f64::NAN, -1.0] {
+            let mut rates = vec![0.01; start.len()];
+            rates[3] = bad;
+            let at = |s: f64, q: &mut Vec<f64>| {
+                q.extend(start.iter().zip(&end).map(|(a, b)| a + s * (b - a)));
+            };
+            let report = world.prove_curve_by_joint_rates([0.0, 1.0], at, &rates, &mut scratch);
+            assert_eq!(
+                report.verdict,
+                EdgeVerdict::Unproven { s: 0.0 },
+                "rate {bad}"
+            );
+            assert_eq!(report.checks, 0);
+            assert!(scratch.end_margins(&end).is_none());
         }
     }
 }

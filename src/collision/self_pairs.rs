@@ -152,7 +152,8 @@ impl PairRadii {
     }
 }
 
-/// Chains up to this many joints keep their sums on the stack.
+/// Chains of fewer joints than this (`weight`), or up to this many (`PairRadii`), keep their
+/// sums on the stack.
 const ON_STACK: usize = 16;
 
 /// The 1-based frame whose origin lies on joint `joint`'s axis (0 is the base).

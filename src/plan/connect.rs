@@ -34,11 +34,7 @@ pub(super) fn connect_trees(
     trees[1].insert(goal, roots[1]);
     // Kept across iterations: the configurations an iteration steers between.
     let mut sample = Vec::with_capacity(dof);
-    let (mut q_near, mut q_new, mut q_step) = (
-        Vec::with_capacity(dof),
-        Vec::with_capacity(dof),
-        Vec::with_capacity(dof),
-    );
+    let (mut q_new, mut q_step) = (Vec::with_capacity(dof), Vec::with_capacity(dof));
     let mut joined: Option<(u32, u32)> = None;
     let mut active = 0usize;
 
@@ -50,10 +46,13 @@ pub(super) fn connect_trees(
         run.sampler
             .biased(config.effective_goal_bias(), other_root, &mut sample);
         let (near, _) = trees[active].nearest(&sample).expect("trees have roots");
-        q_near.clear();
-        q_near.extend_from_slice(run.log.node(near as usize));
-        steer_into(&q_near, &sample, config.range, &mut q_new);
-        let refusal = if q_new == q_near {
+        steer_into(
+            run.log.node(near as usize),
+            &sample,
+            config.range,
+            &mut q_new,
+        );
+        let refusal = if q_new == run.log.node(near as usize) {
             Some(Refusal::Degenerate)
         } else {
             Refusal::of(&run.prover.edge_from(&run.log, near, &q_new).verdict)

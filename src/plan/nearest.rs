@@ -140,7 +140,8 @@ impl NearestIndex {
         } else {
             self.nearest_one_in(0, q, 0.0, &mut vec![0.0; self.dof], &mut best);
         }
-        Some((self.items[best.1 as usize], best.0))
+        // None only where no distance compared (a NaN query), as the k-nearest search gives.
+        (best.1 != u32::MAX).then(|| (self.items[best.1 as usize], best.0))
     }
 
     /// [`Self::nearest_k_in`] for k = 1 without its list: `best` is (squared distance, slot),
@@ -264,5 +265,38 @@ impl NearestIndex {
                 _ => Some(cur),
             })
             .map(|(s, d)| (self.items[s as usize], d))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Points on a coarse grid tie often: past the linear scan's size the tree's nearest gives
+    /// the k-nearest search's first item and the linear scan's, ties to the earliest inserted,
+    /// for six joints (cell offsets on the stack) and for twenty (on the heap); a NaN query
+    /// finds nothing.
+    #[test]
+    fn the_nearest_node_breaks_ties_as_the_other_searches_do() {
+        for dof in [6, 20] {
+            let mut index = NearestIndex::new(dof);
+            let grid = |i: usize, d: usize| ((i * 7 + d * 3) % 5) as f64 * 0.5;
+            for i in 0..400 {
+                let q: Vec<f64> = (0..dof).map(|d| grid(i % 37, d)).collect();
+                index.insert(&q, i as u32);
+            }
+            for probe in 0..60 {
+                let q: Vec<f64> = (0..dof)
+                    .map(|d| grid(probe, d) + 0.25 * (d % 2) as f64)
+                    .collect();
+                let found = index.nearest(&q);
+                assert_eq!(found, index.nearest_linear(&q), "dof {dof}, probe {probe}");
+                assert_eq!(
+                    found,
+                    index.nearest_k(&q, 1, f64::INFINITY).first().copied()
+                );
+            }
+            assert_eq!(index.nearest(&vec![f64::NAN; dof]), None);
+        }
     }
 }

@@ -7,7 +7,8 @@ use rayon::prelude::*;
 use crate::collision::{BATCH, BatchScratch, CollisionWorld};
 use crate::robot::Robot;
 
-/// The largest side of a slice, cells: a million checks, about a second on two cores.
+/// The largest side of a slice, cells: a million checks, about 0.2 s on two cores (128 × 128
+/// in 3.1 ms, `cspace_slice_128`, 2026-12-20).
 pub const MAX_SLICE_SIZE: usize = 1024;
 
 /// The plane of joints I and J (0-based) over their limits, in unit coordinates: (0, 0) is
