@@ -29,6 +29,57 @@ pub struct NearestIndex {
     nodes: Vec<KdNode>,
 }
 
+/// What a kd-tree search keeps of the points offered to it (squared distance, slot), and the
+/// squared distance past which a cell cannot hold anything it would keep.
+trait Candidates {
+    fn bound(&self) -> f64;
+    fn offer(&mut self, d: f64, slot: u32);
+}
+
+/// The nearest point so far; ties go to the lower slot.
+struct One(f64, u32);
+
+impl Candidates for One {
+    fn bound(&self) -> f64 {
+        self.0
+    }
+
+    fn offer(&mut self, d: f64, slot: u32) {
+        if d < self.0 || (d == self.0 && slot < self.1) {
+            *self = One(d, slot);
+        }
+    }
+}
+
+/// The `k` nearest points within squared distance `r2` so far, nearest first; ties go to the
+/// lower slot.
+struct Nearest {
+    k: usize,
+    r2: f64,
+    best: Vec<(f64, u32)>,
+}
+
+impl Candidates for Nearest {
+    /// The k-th best distance once k are held, else the radius.
+    fn bound(&self) -> f64 {
+        if self.best.len() == self.k {
+            self.best[self.k - 1].0
+        } else {
+            self.r2
+        }
+    }
+
+    fn offer(&mut self, d: f64, slot: u32) {
+        if d <= self.bound() {
+            let at = self
+                .best
+                .partition_point(|&(bd, bs)| bd < d || (bd == d && bs < slot));
+            self.best.insert(at, (d, slot));
+            self.best.truncate(self.k);
+        }
+    }
+}
+
 impl NearestIndex {
     pub fn new(dof: usize) -> Self {
         Self {
@@ -132,104 +183,57 @@ impl NearestIndex {
         if self.items.len() <= LINEAR_BELOW {
             return self.nearest_linear(q);
         }
-        // The cell offsets on the stack: a search asks once or twice an iteration.
+        // The cell offsets on the stack, and no list: a search asks once or twice an iteration.
         const ON_STACK: usize = 16;
-        let mut best = (f64::INFINITY, u32::MAX);
+        let mut best = One(f64::INFINITY, u32::MAX);
         if self.dof <= ON_STACK {
-            self.nearest_one_in(0, q, 0.0, &mut [0.0; ON_STACK][..self.dof], &mut best);
+            self.search_in(0, q, 0.0, &mut [0.0; ON_STACK][..self.dof], &mut best);
         } else {
-            self.nearest_one_in(0, q, 0.0, &mut vec![0.0; self.dof], &mut best);
+            self.search_in(0, q, 0.0, &mut vec![0.0; self.dof], &mut best);
         }
         // None only where no distance compared (a NaN query), as the k-nearest search gives.
-        (best.1 != u32::MAX).then(|| (self.items[best.1 as usize], best.0))
-    }
-
-    /// [`Self::nearest_k_in`] for k = 1 without its list: `best` is (squared distance, slot),
-    /// ties to the lower slot as there.
-    fn nearest_one_in(
-        &self,
-        at: usize,
-        q: &[f64],
-        cell_distance: f64,
-        offsets: &mut [f64],
-        best: &mut (f64, u32),
-    ) {
-        match &self.nodes[at] {
-            KdNode::Leaf(slots) => {
-                for &s in slots {
-                    let d = self.distance_sq(s, q);
-                    if d < best.0 || (d == best.0 && s < best.1) {
-                        *best = (d, s);
-                    }
-                }
-            }
-            KdNode::Split {
-                dim,
-                value,
-                left,
-                right,
-            } => {
-                let gap = q[*dim] - value;
-                let (first, second) = if gap < 0.0 {
-                    (*left, *right)
-                } else {
-                    (*right, *left)
-                };
-                self.nearest_one_in(first, q, cell_distance, offsets, best);
-                let old = offsets[*dim];
-                let far_distance = cell_distance - old * old + gap * gap;
-                if far_distance <= best.0 {
-                    offsets[*dim] = gap;
-                    self.nearest_one_in(second, q, far_distance, offsets, best);
-                    offsets[*dim] = old;
-                }
-            }
-        }
+        let One(d, slot) = best;
+        (slot != u32::MAX).then(|| (self.items[slot as usize], d))
     }
 
     /// The `k` nearest items within `radius` of `q`, nearest first (ties by insertion order).
-    ///
-    /// Cells are pruned by their full squared distance to `q`, kept incrementally per
-    /// dimension (Arya & Mount), not by the one split gap: in six dimensions the one-gap test
-    /// visits most leaves whenever the sample lies far from the tree, as RRT samples do.
     pub fn nearest_k(&self, q: &[f64], k: usize, radius: f64) -> Vec<(u32, f64)> {
-        let mut best: Vec<(f64, u32)> = Vec::with_capacity(k + 1);
-        if k > 0 {
-            let mut offsets = vec![0.0; self.dof];
-            let r2 = if radius.is_finite() {
+        let mut found = Nearest {
+            k,
+            r2: if radius.is_finite() {
                 radius * radius
             } else {
                 f64::INFINITY
-            };
-            self.nearest_k_in(0, q, k, r2, 0.0, &mut offsets, &mut best);
+            },
+            best: Vec::with_capacity(k + 1),
+        };
+        if k > 0 {
+            self.search_in(0, q, 0.0, &mut vec![0.0; self.dof], &mut found);
         }
-        best.into_iter()
+        found
+            .best
+            .into_iter()
             .map(|(d, s)| (self.items[s as usize], d))
             .collect()
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn nearest_k_in(
+    /// Offers `found` every point of the subtree at `at` that its bound does not rule out.
+    ///
+    /// Cells are pruned by their full squared distance to `q`, kept incrementally per
+    /// dimension (Arya & Mount), not by the one split gap: in six dimensions the one-gap test
+    /// visits most leaves whenever the sample lies far from the tree, as RRT samples do.
+    fn search_in(
         &self,
         at: usize,
         q: &[f64],
-        k: usize,
-        r2: f64,
         cell_distance: f64,
         offsets: &mut [f64],
-        best: &mut Vec<(f64, u32)>,
+        found: &mut impl Candidates,
     ) {
-        // The current bound: the k-th best distance once k are held, else the radius.
-        let bound = |best: &Vec<(f64, u32)>| if best.len() == k { best[k - 1].0 } else { r2 };
         match &self.nodes[at] {
             KdNode::Leaf(slots) => {
                 for &s in slots {
-                    let d = self.distance_sq(s, q);
-                    if d <= bound(best) {
-                        let at = best.partition_point(|&(bd, bs)| bd < d || (bd == d && bs < s));
-                        best.insert(at, (d, s));
-                        best.truncate(k);
-                    }
+                    found.offer(self.distance_sq(s, q), s);
                 }
             }
             KdNode::Split {
@@ -244,12 +248,12 @@ impl NearestIndex {
                 } else {
                     (*right, *left)
                 };
-                self.nearest_k_in(first, q, k, r2, cell_distance, offsets, best);
+                self.search_in(first, q, cell_distance, offsets, found);
                 let old = offsets[*dim];
                 let far_distance = cell_distance - old * old + gap * gap;
-                if far_distance <= bound(best) {
+                if far_distance <= found.bound() {
                     offsets[*dim] = gap;
-                    self.nearest_k_in(second, q, k, r2, far_distance, offsets, best);
+                    self.search_in(second, q, far_distance, offsets, found);
                     offsets[*dim] = old;
                 }
             }
