@@ -6,6 +6,7 @@
 use std::hint::black_box;
 
 use armviz::collision::{BATCH, Ball, BatchScratch, CollisionWorld, Scratch, WorldOptions, balls};
+use armviz::plan::Sampler;
 use armviz::robot::ik::{NumericIkOptions, solve_numeric};
 use armviz::robot::{Pose, solve_ik};
 use armviz::scene::{builtin_robot, builtin_scene};
@@ -30,15 +31,13 @@ fn random_balls(n: usize, rng: &mut ChaCha8Rng) -> Vec<Ball> {
 /// The same 64 random configurations checked one at a time and four at a time; criterion
 /// reports configurations per second.
 fn bench_batch(c: &mut Criterion, world: &CollisionWorld, suffix: &str) {
-    // Their own stream, so the balls of the other benches stay as they were.
-    let mut rng = ChaCha8Rng::seed_from_u64(64);
-    let limits = world.robot().limits();
+    // The planners' own uniform samples, from a stream apart from the balls'.
+    let mut sampler = Sampler::new(64, world.robot().limits());
     let configs: Vec<Vec<f64>> = (0..64)
         .map(|_| {
-            limits
-                .iter()
-                .map(|[lo, hi]| rng.random_range(*lo..*hi))
-                .collect()
+            let mut q = Vec::new();
+            sampler.uniform(&mut q);
+            q
         })
         .collect();
     let mut group = c.benchmark_group(format!("is_free_64_configs_12_balls{suffix}"));
