@@ -36,6 +36,16 @@ pub(super) enum LaneHit {
     Pair(usize),
 }
 
+/// What one batch measures: four configurations (`q[j]`: joint j in each lane), how far each
+/// lane's radius is needed, and the edge's cylinder and pair weights.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct BatchInput<'a> {
+    pub q: &'a [F4],
+    pub need: F4,
+    pub weights: &'a [f64],
+    pub pair_weights: &'a [f64],
+}
+
 /// Configurations [`CollisionWorld::are_free`] checks at once.
 pub const BATCH: usize = LANES;
 
@@ -61,49 +71,42 @@ impl CollisionWorld {
         lane_q.extend((0..dof).map(|joint| F4(configs.map(|q| q[joint]))));
         let mut zeros = std::mem::take(&mut scratch.zeros);
         zeros.resize(self.cylinder_count().max(self.pairs().len()), 0.0);
-        let radii = self.batch_radii(
-            &lane_q,
-            F4::splat(0.0),
-            &zeros[..self.cylinder_count()],
-            &zeros[..self.pairs().len()],
-            scratch,
-        );
+        let input = BatchInput {
+            q: &lane_q,
+            need: F4::splat(0.0),
+            weights: &zeros[..self.cylinder_count()],
+            pair_weights: &zeros[..self.pairs().len()],
+        };
+        let radii = self.batch_radii(input, scratch);
         (scratch.lane_q, scratch.zeros) = (lane_q, zeros);
         radii.map(|r| r.is_ok())
     }
 
-    /// `free_radius` of four configurations (`q[j]`: joint j in each lane), each up to its
-    /// lane of `need`, with the edge's cylinder and pair weights: the radius of a lane that
-    /// keeps the clearance, what hit one that does not.
+    /// `free_radius` of the input's four configurations, each up to its lane of `need`: the
+    /// radius of a lane that keeps the clearance, what hit one that does not.
     pub(super) fn batch_radii(
         &self,
-        q: &[F4],
-        need: F4,
-        weights: &[f64],
-        pair_weights: &[f64],
+        input: BatchInput,
         scratch: &mut BatchScratch,
     ) -> [Result<f64, LaneHit>; LANES] {
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has AVX2, the one feature the function is compiled for.
-            return unsafe { self.batch_radii_avx2(q, need, weights, pair_weights, scratch) };
+            return unsafe { self.batch_radii_avx2(input, scratch) };
         }
         // SAFETY: without AVX2 the lanes need nothing of the CPU.
-        unsafe { self.batch_radii_lanes::<false>(q, need, weights, pair_weights, scratch) }
+        unsafe { self.batch_radii_lanes::<false>(input, scratch) }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn batch_radii_avx2(
         &self,
-        q: &[F4],
-        need: F4,
-        weights: &[f64],
-        pair_weights: &[f64],
+        input: BatchInput,
         scratch: &mut BatchScratch,
     ) -> [Result<f64, LaneHit>; LANES] {
         // SAFETY: this function runs only where the CPU has AVX2 (`batch_radii` checks).
-        unsafe { self.batch_radii_lanes::<true>(q, need, weights, pair_weights, scratch) }
+        unsafe { self.batch_radii_lanes::<true>(input, scratch) }
     }
 
     /// The batch; with `AVX2` the sphere screens use AVX2 instructions directly
@@ -115,12 +118,15 @@ impl CollisionWorld {
     #[inline(always)]
     pub(super) unsafe fn batch_radii_lanes<const AVX2: bool>(
         &self,
-        q: &[F4],
-        need: F4,
-        weights: &[f64],
-        pair_weights: &[f64],
+        input: BatchInput,
         scratch: &mut BatchScratch,
     ) -> [Result<f64, LaneHit>; LANES] {
+        let BatchInput {
+            q,
+            need,
+            weights,
+            pair_weights,
+        } = input;
         let clearance = F4::splat(self.clearance());
         self.pose_lanes(q, scratch);
         let mut collides = [false; LANES];

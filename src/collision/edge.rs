@@ -29,7 +29,7 @@ use std::collections::VecDeque;
 
 use nalgebra::Point3;
 
-use super::batch::{BatchScratch, LaneHit};
+use super::batch::{BatchInput, BatchScratch};
 use super::contact::{Contact, SelfDistance};
 use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds};
 use super::margins::Reach;
@@ -397,30 +397,27 @@ impl CollisionWorld {
         }
         scratch.checks += LANES as u32;
         let need = F4([round[0].1, round[1].1, round[2].1, round[3].1]);
-        let found = self.batch_radii(
-            &scratch.lane_q,
+        let input = BatchInput {
+            q: &scratch.lane_q,
             need,
-            &scratch.weights,
-            &scratch.pair_weights,
-            &mut scratch.batch,
-        );
-        let mut radii = [0.0; LANES];
-        let mut hits: Vec<(f64, usize, LaneHit)> = Vec::new();
-        for (lane, found) in found.into_iter().enumerate() {
-            match found {
-                Ok(r) => radii[lane] = r,
-                Err(hit) => hits.push((round[lane].0, lane, hit)),
-            }
-        }
-        hits.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for (s, lane, hit) in hits {
+            weights: &scratch.weights,
+            pair_weights: &scratch.pair_weights,
+        };
+        let found = self.batch_radii(input, &mut scratch.batch);
+        // The colliding lanes by s, without a list: a round's points are in order within an
+        // interval, not across them.
+        let mut by_s: [usize; LANES] = std::array::from_fn(|lane| lane);
+        by_s.sort_by(|&x, &y| round[x].0.total_cmp(&round[y].0));
+        for lane in by_s {
             // `lane_contact` has none only in a world with neither obstacles nor floor, where
             // no static margin is below 0; the lane would keep radius 0 and cover nothing.
-            if let Some(contact) = self.lane_contact(hit, lane, &scratch.batch) {
-                return Err((s, contact));
+            if let Err(hit) = found[lane]
+                && let Some(contact) = self.lane_contact(hit, lane, &scratch.batch)
+            {
+                return Err((round[lane].0, contact));
             }
         }
-        Ok(radii)
+        Ok(found.map(|r| r.unwrap_or(0.0)))
     }
 
     /// Free radius, in curve parameter, around the configuration in `scratch.q`, up to
@@ -563,24 +560,17 @@ mod tests {
                     scratch.lane_q = (0..limits.len())
                         .map(|j| F4([0, 1, 2, 3].map(|lane| configs[lane][j])))
                         .collect();
-                    let found = world.batch_radii(
-                        &scratch.lane_q,
+                    let input = BatchInput {
+                        q: &scratch.lane_q,
                         need,
-                        &scratch.weights,
-                        &scratch.pair_weights,
-                        &mut scratch.batch,
-                    );
+                        weights: &scratch.weights,
+                        pair_weights: &scratch.pair_weights,
+                    };
+                    let found = world.batch_radii(input, &mut scratch.batch);
                     let mut portable_scratch = BatchScratch::default();
                     // SAFETY: without AVX2 the lanes need nothing of the CPU.
-                    let portable = unsafe {
-                        world.batch_radii_lanes::<false>(
-                            &scratch.lane_q,
-                            need,
-                            &scratch.weights,
-                            &scratch.pair_weights,
-                            &mut portable_scratch,
-                        )
-                    };
+                    let portable =
+                        unsafe { world.batch_radii_lanes::<false>(input, &mut portable_scratch) };
                     assert_eq!(found, portable, "{name}: the same bits without AVX2");
                     for (lane, config) in configs.iter().enumerate() {
                         scratch.q.clone_from(config);
