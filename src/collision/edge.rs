@@ -81,8 +81,9 @@ impl EdgeReport {
 /// the radius that edge could use, which the other cylinders may already have lowered), so it
 /// can be below the true one: an edge that moves a cylinder faster than the measuring edge did
 /// gets a smaller start radius than a fresh check would give, and may need more splits (one the
-/// measuring edge did not move at all has margin 0 here). They belong to the world that
-/// measured them; only [`EdgeScratch::end_margins`] makes them.
+/// measuring edge did not move at all has margin 0 here). [`CollisionWorld::margins_at`]
+/// measures them in full instead, for a configuration no edge reached (a search's roots).
+/// They belong to the world that measured them; only those two make them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigMargins {
     q: Vec<f64>,
@@ -156,6 +157,64 @@ impl EdgeScratch {
 }
 
 impl CollisionWorld {
+    /// The margins of `q` for every edge from it that is at most `reach` long in joint space,
+    /// measured as far as such an edge can use (every obstacle and the floor, each checked
+    /// pair by its bounding spheres, capsules or, where the capsules come closer than the
+    /// clearance, its cylinders); `None` when `q` is not free. Each such edge gets from them
+    /// at least the start radius a check of `q` would give it, without that check; a longer
+    /// edge gets a smaller one.
+    pub fn margins_at(
+        &self,
+        q: &[f64],
+        reach: f64,
+        scratch: &mut EdgeScratch,
+    ) -> Option<ConfigMargins> {
+        // An edge no longer than `reach` moves each joint by at most `reach`, so these weights
+        // bound its own: a margin beyond a weight gives it a radius beyond the whole edge.
+        scratch.joint_rates.clear();
+        scratch.joint_rates.resize(self.robot().dof(), reach);
+        self.weights_from_joint_rates(scratch);
+        let clearance = self.clearance();
+        let cylinders = self.pose_cylinders(q, &mut scratch.check);
+        let mut margins = Vec::with_capacity(cylinders.len());
+        for (k, cylinder) in cylinders.iter().enumerate() {
+            let (least, _) = self.static_margin(k, cylinder, clearance + scratch.weights[k]);
+            if least < 0.0 {
+                return None;
+            }
+            margins.push(least);
+        }
+        let mut pairs = Vec::with_capacity(self.pairs().len());
+        for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {
+            let [a, b] = pair.cylinders.map(|k| &cylinders[k]);
+            let enough = clearance + w;
+            let ((centre_a, reach_a), (centre_b, reach_b)) =
+                (a.bounding_sphere(), b.bounding_sphere());
+            // Two lower bounds, neither always the larger: the bounding spheres hold the
+            // cylinders but not the capsules, which reach past the caps.
+            let spheres = (centre_a - centre_b).norm() - reach_a - reach_b;
+            let lower = if spheres >= enough {
+                enough
+            } else {
+                let capsule = capsule_lower_bound(a, b);
+                if capsule >= clearance {
+                    capsule.max(spheres)
+                } else {
+                    cylinder_cylinder_bounds(a, b, enough, f64::NEG_INFINITY).0
+                }
+            };
+            if lower < clearance {
+                return None;
+            }
+            pairs.push(lower - clearance);
+        }
+        Some(ConfigMargins {
+            q: q.to_vec(),
+            cylinders: margins,
+            pairs,
+        })
+    }
+
     /// Proves the straight joint-space edge from `a` to `b` free, or finds where it is not.
     pub fn prove_edge(&self, a: &[f64], b: &[f64], scratch: &mut EdgeScratch) -> EdgeReport {
         self.prove_edge_from(a, None, b, scratch)
@@ -650,6 +709,85 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Margins measured at a free configuration give every edge from it no longer than they
+    /// were measured for at least the start radius that checking it would, so
+    /// the same verdicts with a check fewer: exactly one fewer, the same place and contact,
+    /// where the edge collides at its end. A configuration that is not free has none.
+    #[test]
+    fn full_margins_save_the_start_check() {
+        const REACH: f64 = 0.8;
+        let distance = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(29);
+        let (mut edges, mut at_end, mut not_free) = (0, 0, 0);
+        let (mut fresh_checks, mut known_checks) = (0, 0);
+        for (name, _) in BUILTIN_SCENES {
+            let scene = builtin_scene(name).expect("built in");
+            for options in [WorldOptions::PHYSICAL, WorldOptions::BALLS_ONLY] {
+                let world = scene.collision_world().with_world(options);
+                let limits = world.robot().limits();
+                let mut scratch = EdgeScratch::default();
+                let random = |rng: &mut ChaCha8Rng| -> Vec<f64> {
+                    limits
+                        .iter()
+                        .map(|[lo, hi]| rng.random_range(*lo..*hi))
+                        .collect()
+                };
+                for _ in 0..500 {
+                    let a = random(&mut rng);
+                    let free = world.is_free(&a, &mut Scratch::default());
+                    let Some(margins) = world.margins_at(&a, REACH, &mut scratch) else {
+                        assert!(!free, "{name}: {a:?} is free");
+                        not_free += 1;
+                        continue;
+                    };
+                    assert!(free, "{name}: {a:?} collides");
+                    // Short edges, and as long as the margins serve.
+                    let towards = random(&mut rng);
+                    let step = rng.random_range(0.2..1.0) * REACH / distance(&a, &towards);
+                    let b: Vec<f64> = a
+                        .iter()
+                        .zip(&towards)
+                        .map(|(x, y)| x + step.min(1.0) * (y - x))
+                        .collect();
+                    let fresh = world.prove_edge(&a, &b, &mut scratch);
+                    let checked_radius = {
+                        scratch.q.clone_from(&a);
+                        world.free_radius(&mut scratch, 1.0).expect("a is free")
+                    };
+                    let known = world.prove_edge_from(&a, Some(&margins), &b, &mut scratch);
+                    let known_radius = margins.radius(&scratch, 1.0);
+                    assert!(
+                        known_radius >= checked_radius - 1e-12,
+                        "{name}: {known_radius} < {checked_radius}"
+                    );
+                    assert_eq!(known.is_free(), fresh.is_free(), "{name} {a:?} -> {b:?}");
+                    if let EdgeVerdict::Collides { s: 1.0, .. } = fresh.verdict {
+                        assert_eq!(known.verdict, fresh.verdict, "{name}");
+                        assert_eq!(known.checks + 1, fresh.checks, "{name}");
+                        at_end += 1;
+                    }
+                    edges += 1;
+                    fresh_checks += fresh.checks;
+                    known_checks += known.checks;
+                }
+            }
+        }
+        assert!(
+            at_end > 200 && edges - at_end > 2000 && not_free > 1000,
+            "{edges} edges, {at_end} blocked at the end, {not_free} starts not free"
+        );
+        assert!(
+            known_checks + edges <= fresh_checks,
+            "{known_checks} checks from known margins, {fresh_checks} fresh, {edges} edges"
+        );
     }
 
     /// Rates that bound nothing prove nothing, and leave no end margins behind.

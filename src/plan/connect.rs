@@ -32,6 +32,9 @@ pub(super) fn connect_trees(
     ];
     trees[0].insert(start, roots[0]);
     trees[1].insert(goal, roots[1]);
+    for root in roots {
+        run.prover.measure_root(&run.log, root, config.range);
+    }
     // Kept across iterations: the configurations an iteration steers between.
     let mut sample = Vec::with_capacity(dof);
     let (mut q_new, mut q_step) = (Vec::with_capacity(dof), Vec::with_capacity(dof));

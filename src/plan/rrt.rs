@@ -39,7 +39,11 @@ pub fn goal_steered_rrt(
     let robot = world.robot();
     let mut run = SearchRun::new(world, config, progress);
     let mut index = NearestIndex::new(robot.dof());
-    index.insert(start, run.log.add_node(start, NO_NODE, 0));
+    let root = run.log.add_node(start, NO_NODE, 0);
+    index.insert(start, root);
+    // A step is `step` times the sum of two unit vectors, one scaled by Kp.
+    run.prover
+        .measure_root(&run.log, root, config.step * (1.0 + config.kp.abs()));
 
     let goal_direction = unit(
         &start

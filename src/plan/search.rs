@@ -59,11 +59,27 @@ impl<'w> Prover<'w> {
 
     /// Keeps node `node`'s margins if the last edge proven free ended exactly there.
     pub fn keep_end(&mut self, log: &EventLog, node: u32) {
+        let margins = self.scratch.end_margins(log.node(node as usize));
+        self.keep(node, margins);
+    }
+
+    /// Measures and keeps the margins of a node no edge reached, a root, for edges up to
+    /// `reach` long: a third to two fifths of a search's edges start at one (counted on the
+    /// shipped scenes), and each checked it again.
+    pub fn measure_root(&mut self, log: &EventLog, node: u32, reach: f64) {
+        self.checks += 1;
+        let margins = self
+            .world
+            .margins_at(log.node(node as usize), reach, &mut self.scratch);
+        self.keep(node, margins);
+    }
+
+    fn keep(&mut self, node: u32, margins: Option<ConfigMargins>) {
         let at = node as usize;
         if self.node_margins.len() <= at {
             self.node_margins.resize(at + 1, None);
         }
-        self.node_margins[at] = self.scratch.end_margins(log.node(at));
+        self.node_margins[at] = margins;
     }
 
     /// The counters of a search whose trees are in `log` and whose edges this prover proved.
