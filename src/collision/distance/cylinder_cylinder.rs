@@ -211,8 +211,11 @@ impl Simplex {
                     self.weights = weights;
                     return None;
                 }
-                // Outside (or flat): the nearest point is on one of the faces.
-                [(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)]
+                // Outside (or flat): the nearest point is on one of the faces through the new
+                // vertex. The old face's nearest point is v, and the new vertex lies past v's
+                // plane towards the origin (else the bracket would have closed), so some point
+                // of the tetrahedron is nearer than v.
+                [(0, 1, 3), (0, 2, 3), (1, 2, 3)]
                     .iter()
                     .map(|&(i, j, k)| nearest_on_triangle(&w, i, j, k))
                     .reduce(nearer)
