@@ -72,6 +72,8 @@ struct Simplex {
     vertices: [Vertex; 4],
     weights: [f64; 4],
     len: usize,
+    /// The squared norm of the last nearest point.
+    last_norm2: f64,
 }
 
 /// Nearest point to the origin on a sub-simplex, as weights over the chosen vertices.
@@ -184,6 +186,7 @@ impl Simplex {
             vertices: [first; 4],
             weights: [1.0, 0.0, 0.0, 0.0],
             len: 1,
+            last_norm2: first.w.norm_squared(),
         }
     }
 
@@ -211,15 +214,21 @@ impl Simplex {
                     self.weights = weights;
                     return None;
                 }
-                // Outside (or flat): the nearest point is on one of the faces through the new
-                // vertex. The old face's nearest point is v, and the new vertex lies past v's
-                // plane towards the origin (else the bracket would have closed), so some point
-                // of the tetrahedron is nearer than v.
-                [(0, 1, 3), (0, 2, 3), (1, 2, 3)]
+                // Outside (or flat): the nearest point is on one of the faces. The old face's
+                // nearest point is the last one, and the new vertex lies past its plane towards
+                // the origin (else the bracket would have closed), so in exact arithmetic a
+                // face through the new vertex holds a nearer point. Near contact, where the
+                // points are tiny, rounding can break that; the old face then counts too.
+                let through_new = [(0, 1, 3), (0, 2, 3), (1, 2, 3)]
                     .iter()
                     .map(|&(i, j, k)| nearest_on_triangle(&w, i, j, k))
                     .reduce(nearer)
-                    .expect("four faces")
+                    .expect("three faces");
+                if through_new.point.norm_squared() < self.last_norm2 {
+                    through_new
+                } else {
+                    nearer(nearest_on_triangle(&w, 0, 1, 2), through_new)
+                }
             }
         };
         let old = self.vertices;
@@ -228,6 +237,7 @@ impl Simplex {
             self.weights[slot] = weight;
         }
         self.len = nearest.len;
+        self.last_norm2 = nearest.point.norm_squared();
         Some(nearest.point)
     }
 
