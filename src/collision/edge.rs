@@ -570,7 +570,7 @@ mod tests {
 
     use super::*;
     use crate::collision::WorldOptions;
-    use crate::collision::distance::CYLINDER_DISTANCE_TOLERANCE;
+    use crate::collision::distance::{CYLINDER_DISTANCE_TOLERANCE, cylinder_cylinder_distance};
     use crate::robot::Convention;
     use crate::scene::{BUILTIN_SCENES, builtin_scene};
 
@@ -714,7 +714,8 @@ mod tests {
     /// Margins measured at a free configuration give every edge from it no longer than they
     /// were measured for at least the start radius that checking it would, so
     /// the same verdicts with a check fewer: exactly one fewer, the same place and contact,
-    /// where the edge collides at its end. A configuration that is not free has none.
+    /// where the edge collides at its end. They never exceed the exact margins; a
+    /// configuration that is not free has none.
     #[test]
     fn full_margins_save_the_start_check() {
         const REACH: f64 = 0.8;
@@ -749,6 +750,23 @@ mod tests {
                         continue;
                     };
                     assert!(free, "{name}: {a:?} collides");
+                    // Lower bounds: never above the exact margins.
+                    let mut exact = vec![0.0; world.cylinder_count()];
+                    world.cylinder_margins(&a, &mut Scratch::default(), &mut exact);
+                    for (k, (m, e)) in margins.cylinders.iter().zip(&exact).enumerate() {
+                        assert!(m <= &(e + 1e-12), "{name}: cylinder {k}: {m} > {e}");
+                    }
+                    let mut poses = Scratch::default();
+                    let cylinders = world.pose_cylinders(&a, &mut poses);
+                    for (pair, m) in world.pairs().iter().zip(&margins.pairs) {
+                        let [i, j] = pair.cylinders;
+                        let e = cylinder_cylinder_distance(&cylinders[i], &cylinders[j])
+                            - world.clearance();
+                        assert!(
+                            *m <= e + CYLINDER_DISTANCE_TOLERANCE,
+                            "{name}: pair {i}-{j}: {m} > {e}"
+                        );
+                    }
                     // Short edges, and as long as the margins serve.
                     let towards = random(&mut rng);
                     let step = rng.random_range(0.2..1.0) * REACH / distance(&a, &towards);
