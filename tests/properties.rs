@@ -7,13 +7,17 @@ mod common;
 use std::f64::consts::PI;
 
 use armviz::collision::distance::cylinder_ball_distance;
-use armviz::collision::{Ball, CollisionWorld, EdgeScratch, EdgeVerdict, PosedCylinder, balls};
+use armviz::collision::{
+    Ball, CollisionWorld, Contact, EdgeScratch, EdgeVerdict, PosedCylinder, balls,
+};
 use armviz::plan::{Prover, Sampler, path_length, shorten};
 use armviz::robot::ik::pose_error;
 use armviz::robot::solve_ik;
 use armviz::scene::builtin_robot;
 use armviz::traj::{EndConditions, Method, time_scale};
-use common::{DENSE_STEP, Solid, closest_point, dense_edge, inside, min_distance};
+use common::{
+    DENSE_STEP, Solid, closest_point, dense_edge, inside, min_distance, solid_ball_distance, solids,
+};
 use nalgebra::{Point3, Vector3};
 use proptest::collection::vec;
 use proptest::prelude::*;
@@ -205,7 +209,14 @@ proptest! {
             let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + s * (y - x)).collect();
             let d = min_distance(&robot, &obstacles, &[], &q);
             prop_assert!(d < clearance + 1e-9, "reported collision at s = {} is {} m away", s, d);
-            prop_assert!((contact.distance() - d).abs() < 1e-9, "pair distance {} vs {}", contact.distance(), d);
+            // The contact reported is a pair closer than the clearance (not necessarily the
+            // closest), with its true distance.
+            let Contact::Obstacle(pair) = contact else {
+                return Err(TestCaseError::fail(format!("{contact:?} in a world of balls only")));
+            };
+            let own = solid_ball_distance(&solids(&robot, &q)[pair.cylinder], &obstacles[pair.obstacle]);
+            prop_assert!((pair.distance - own).abs() < 1e-9, "pair distance {} vs {}", pair.distance, own);
+            prop_assert!(own < clearance + 1e-9 && own >= d - 1e-9, "{} with the clearance {} and the least {}", own, clearance, d);
         }
         prop_assume!(report.is_free());
         let (d, at) = dense_edge(&|q| min_distance(&robot, &obstacles, &[], q), &a, &b);

@@ -130,8 +130,9 @@ impl CollisionWorld {
         let clearance = F4::splat(self.clearance());
         self.pose_lanes(q, scratch);
         let mut collides = [false; LANES];
-        // Per lane, the cylinder with the most negative static margin so far, and that margin.
-        let mut worst: [Option<(usize, f64)>; LANES] = [None; LANES];
+        // Per lane, the first cylinder closer than the clearance, as `static_margins` reports
+        // it with a radius to measure (in the same order, distal first).
+        let mut first_static: [Option<usize>; LANES] = [None; LANES];
         let mut radius = need;
         let floor = self.options().floor;
         // The distal cylinders first: they move fastest, so the radius falls soonest.
@@ -173,10 +174,8 @@ impl CollisionWorld {
             let margin = nearest - clearance;
             if margin.least() < 0.0 {
                 for (lane, m) in margin.0.into_iter().enumerate() {
-                    // Ties go to the lower index, as in `static_margins` (this loop runs
-                    // backwards).
-                    if m < 0.0 && worst[lane].is_none_or(|(_, least)| m <= least) {
-                        worst[lane] = Some((k, m));
+                    if m < 0.0 && first_static[lane].is_none() {
+                        first_static[lane] = Some(k);
                         collides[lane] = true;
                     }
                 }
@@ -230,8 +229,8 @@ impl CollisionWorld {
                 radius = F4::select(far, radius, radius.min(margin / F4::splat(w)));
             }
         }
-        let verdict = |lane: usize| match (worst[lane], first_pair[lane]) {
-            (Some((k, _)), _) => Err(LaneHit::Static(k)),
+        let verdict = |lane: usize| match (first_static[lane], first_pair[lane]) {
+            (Some(k), _) => Err(LaneHit::Static(k)),
             (None, Some(index)) => Err(LaneHit::Pair(index)),
             (None, None) => Ok(radius.0[lane]),
         };

@@ -47,8 +47,9 @@ const MAX_CHECKS: u32 = 1 << 16;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EdgeVerdict {
     Free,
-    /// A configuration at edge parameter `s` is closer than the clearance: the closest
-    /// obstacle or floor contact, else the first self pair found.
+    /// A configuration at edge parameter `s` is closer than the clearance: the contact of the
+    /// first cylinder found so against an obstacle or the floor (distal cylinders first; its
+    /// nearest), else the first self pair found.
     Collides {
         s: f64,
         contact: Contact,

@@ -90,9 +90,11 @@ impl CollisionWorld {
     ///
     /// With [`Reach::Radius`] obstacles beyond what the free radius can still use are not
     /// measured: a cylinder's margin is then that limit minus the clearance unless the floor
-    /// is nearer, a lower bound that says what its user needs. Every contact closer than the
-    /// clearance is still found exactly, so the worst contact is the same whenever one
-    /// collides (ties go to the lower index either way).
+    /// is nearer, a lower bound that says what its user needs. It also stops at the first
+    /// cylinder closer than the clearance (distal cylinders first) and reports that one's
+    /// contact, exact, leaving the margins of the cylinders after it unwritten: its user needs
+    /// only that the configuration collides (most ends of blocked extensions do, and measuring
+    /// the rest was 4–8 % of a search).
     // Inlined: the check's hot loop. Once a second caller (`batch`) stopped the compiler
     // inlining it, a short edge's proof was a fifth slower (criterion `prove_edge_seed_free`)
     // and a search 4 % slower balls-only.
@@ -133,6 +135,9 @@ impl CollisionWorld {
                 && worst.is_none_or(|(_, m, at)| least < m || (least == m && k < at))
             {
                 worst = Some((c, least, k));
+            }
+            if least < 0.0 && matches!(reach, Reach::Radius { .. }) {
+                break;
             }
         }
         worst.map(|(c, ..)| c)
