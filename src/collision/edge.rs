@@ -130,6 +130,8 @@ pub struct EdgeScratch {
     spheres: Vec<(Point3<f64>, f64)>,
     weights: Vec<f64>,
     pair_weights: Vec<f64>,
+    /// `pair_weights` are not yet those of `joint_rates` (see `pair_weights`).
+    pair_weights_pending: bool,
     /// Per-joint bound on |dq_j| per unit of the parameter.
     joint_rates: Vec<f64>,
     q: Vec<f64>,
@@ -175,6 +177,7 @@ impl CollisionWorld {
         scratch.joint_rates.clear();
         scratch.joint_rates.resize(self.robot().dof(), reach);
         self.weights_from_joint_rates(scratch);
+        self.pair_weights(scratch);
         let clearance = self.clearance();
         let cylinders = self.pose_cylinders(q, &mut scratch.check);
         let mut margins = Vec::with_capacity(cylinders.len());
@@ -236,9 +239,7 @@ impl CollisionWorld {
             .joint_rates
             .extend(a.iter().zip(b).map(|(x, y)| (y - x).abs()));
         self.weights_from_joint_rates(scratch);
-        let start_radius = a_margins
-            .filter(|m| m.q == a)
-            .map(|m| m.radius(scratch, 1.0));
+        let start = a_margins.filter(|m| m.q == a);
         // The end is b itself, not a + 1 (b - a), which can differ by an ulp.
         self.cover(
             [0.0, 1.0],
@@ -249,7 +250,7 @@ impl CollisionWorld {
                     q.extend(a.iter().zip(b).map(|(x, y)| x + s * (y - x)));
                 }
             },
-            start_radius,
+            start,
             scratch,
         )
     }
@@ -276,6 +277,7 @@ impl CollisionWorld {
         scratch
             .pair_weights
             .extend(self.checked_pairs().map(|[a, b]| weights[a] + weights[b]));
+        scratch.pair_weights_pending = false;
         self.cover(span, config_at, None, scratch)
     }
 
@@ -305,15 +307,34 @@ impl CollisionWorld {
         self.cover(span, config_at, None, scratch)
     }
 
-    /// `scratch.weights` and `scratch.pair_weights` from `scratch.joint_rates`.
+    /// `scratch.weights` from `scratch.joint_rates`, and `scratch.pair_weights` once
+    /// [`Self::pair_weights`] asks for them: an end that collides with the static world (most
+    /// ends of blocked extensions) never needs them.
     fn weights_from_joint_rates(&self, scratch: &mut EdgeScratch) {
-        let rates = &scratch.joint_rates;
-        self.cylinder_weights(rates, &mut scratch.weights);
-        self.pair_radii().weights(rates, &mut scratch.pair_weights);
+        self.cylinder_weights(&scratch.joint_rates, &mut scratch.weights);
+        scratch.pair_weights_pending = true;
     }
 
-    /// The cover search over `span`, with `scratch.weights` already set; `start_radius`, the
-    /// free radius at `span[0]` where it is known, saves checking there. The margins at
+    /// Makes `scratch.pair_weights` those of `scratch.joint_rates` if they are pending.
+    fn pair_weights(&self, scratch: &mut EdgeScratch) {
+        self.pending_pair_weights(
+            &mut scratch.pair_weights_pending,
+            &scratch.joint_rates,
+            &mut scratch.pair_weights,
+        );
+    }
+
+    /// [`Self::pair_weights`] on the scratch's fields, for a caller that holds its poses.
+    fn pending_pair_weights(&self, pending: &mut bool, rates: &[f64], out: &mut Vec<f64>) {
+        if *pending {
+            self.pair_radii().weights(rates, out);
+            *pending = false;
+        }
+    }
+
+    /// The cover search over `span`, with `scratch.weights` already set; `start`, the margins
+    /// at `span[0]` where they are known, saves checking there (the start radius they give is
+    /// worked out once the end has checked free). The margins at
     /// `span[1]` are kept in `scratch` when it checks free.
     ///
     /// The ends are checked one at a time (most blocked extensions collide at the end, and
@@ -325,7 +346,7 @@ impl CollisionWorld {
         &self,
         span: [f64; 2],
         mut config_at: impl FnMut(f64, &mut Vec<f64>),
-        start_radius: Option<f64>,
+        start: Option<&ConfigMargins>,
         scratch: &mut EdgeScratch,
     ) -> EdgeReport {
         scratch.margins.resize(self.cylinder_count(), 0.0);
@@ -338,11 +359,12 @@ impl CollisionWorld {
         let verdict = 'search: {
             // A radius counts only up to the length of the intervals it ends (see
             // `free_radius`).
-            let r0 = match start_radius
-                .map_or_else(|| self.radius_at(s0, whole, &mut config_at, scratch), Ok)
-            {
-                Ok(r) => r,
-                Err(contact) => break 'search EdgeVerdict::Collides { s: s0, contact },
+            let checked_r0 = match start {
+                Some(_) => None,
+                None => match self.radius_at(s0, whole, &mut config_at, scratch) {
+                    Ok(r) => Some(r),
+                    Err(contact) => break 'search EdgeVerdict::Collides { s: s0, contact },
+                },
             };
             let r1 = match self.radius_at(s1, whole, &mut config_at, scratch) {
                 Ok(r) => r,
@@ -353,6 +375,11 @@ impl CollisionWorld {
             scratch.end_cylinders.clone_from(&scratch.margins);
             scratch.end_pairs.clone_from(&scratch.pair_margins);
             scratch.end_valid = true;
+            // The end checked free, so its pair loop has made the pair weights.
+            let r0 = match start {
+                Some(margins) => margins.radius(scratch, whole),
+                None => checked_r0.expect("an unknown start is checked first"),
+            };
             scratch.queue.clear();
             scratch.queue.push_back((s0, r0, s1, r1));
             // Taken out of the scratch for the loop, so that it can lend the rest.
@@ -456,6 +483,7 @@ impl CollisionWorld {
             }
         }
         scratch.checks += LANES as u32;
+        self.pair_weights(scratch);
         let need = F4([round[0].1, round[1].1, round[2].1, round[3].1]);
         let input = BatchInput {
             q: &scratch.lane_q,
@@ -504,6 +532,11 @@ impl CollisionWorld {
             return Err(contact);
         }
         let mut radius = radius_within(&scratch.margins, &scratch.weights, need);
+        self.pending_pair_weights(
+            &mut scratch.pair_weights_pending,
+            &scratch.joint_rates,
+            &mut scratch.pair_weights,
+        );
         scratch.spheres.clear();
         scratch
             .spheres
@@ -608,6 +641,7 @@ mod tests {
                         .joint_rates
                         .extend(limits.iter().map(|_| rng.random_range(0.0..0.8)));
                     world.weights_from_joint_rates(&mut scratch);
+                    world.pair_weights(&mut scratch);
                     let configs: Vec<Vec<f64>> = (0..LANES)
                         .map(|_| {
                             limits
