@@ -375,7 +375,8 @@ impl CollisionWorld {
             scratch.end_cylinders.clone_from(&scratch.margins);
             scratch.end_pairs.clone_from(&scratch.pair_margins);
             scratch.end_valid = true;
-            // The end checked free, so its pair loop has made the pair weights.
+            // Known margins need the pair weights, which a free end's check has already made.
+            self.pair_weights(scratch);
             let r0 = match start {
                 Some(margins) => margins.radius(scratch, whole),
                 None => checked_r0.expect("an unknown start is checked first"),

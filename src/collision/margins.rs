@@ -94,7 +94,7 @@ impl CollisionWorld {
     /// cylinder closer than the clearance (distal cylinders first) and reports that one's
     /// contact, exact, leaving the margins of the cylinders after it unwritten: its user needs
     /// only that the configuration collides (most ends of blocked extensions do, and measuring
-    /// the rest was 4–8 % of a search).
+    /// the rest was 4 % of a search with the world, 7 % balls-only).
     // Inlined: the check's hot loop. Once a second caller (`batch`) stopped the compiler
     // inlining it, a short edge's proof was a fifth slower (criterion `prove_edge_seed_free`)
     // and a search 4 % slower balls-only.

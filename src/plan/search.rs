@@ -64,8 +64,8 @@ impl<'w> Prover<'w> {
     }
 
     /// Measures and keeps the margins of a node no edge reached, a root, for edges up to
-    /// `reach` long: a third to two fifths of a search's edges start at one (counted on the
-    /// shipped scenes), and each checked it again.
+    /// `reach` long: 11–50 % of a search's edges start at one (a third on narrow, counted on
+    /// the shipped scenes), and each checked it again.
     pub fn measure_root(&mut self, log: &EventLog, node: u32, reach: f64) {
         self.checks += 1;
         let margins = self
