@@ -485,6 +485,57 @@ fn pair_distances_and_floor_heights_change_no_faster_than_their_bounds() {
     assert!(tightest > 0.5, "largest change / bound {tightest}");
 }
 
+/// Joint 1 turns the arm about the column's axis and joint 2 the shoulder housing about its
+/// own: the housing keeps one distance from the column (their capsules touch, their cylinders
+/// are 10 cm apart), no pair with the column depends on joint 1, and the exact report still
+/// names the housing and the column where they are the closest pair.
+#[test]
+fn no_pair_with_the_column_depends_on_the_first_joint_and_the_shoulder_housing_is_still() {
+    const SHOULDER_HOUSING: usize = 1;
+    let robot = puma();
+    let world = physical(robot.clone(), &[]);
+    let pairs: Vec<[usize; 2]> = world.checked_pairs().collect();
+    let still_pair = [SHOULDER_HOUSING, COLUMN_INDEX];
+    let still = pairs.iter().position(|&p| p == still_pair).expect("checked");
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let at_zero = solids(&robot, &[0.0; 6]);
+    let distance = solid_distance(&at_zero[SHOULDER_HOUSING], &at_zero[COLUMN_INDEX], 1e-9);
+    assert!((distance - 0.10).abs() < 1e-6, "{distance}");
+    let mut named = 0;
+    for _ in 0..400 {
+        let q = random_q(&mut rng);
+        let posed = solids(&robot, &q);
+        let independent: Vec<f64> = pairs
+            .iter()
+            .map(|&[a, b]| solid_distance(&posed[a], &posed[b], 1e-9))
+            .collect();
+        assert!((independent[still] - distance).abs() < 1e-7, "at {q:?}");
+        let others_farther = independent
+            .iter()
+            .enumerate()
+            .all(|(index, d)| index == still || *d > distance + 1e-6);
+        if others_farther {
+            let report = world.check(&q);
+            assert_eq!(report.self_closest.map(|s| s.cylinders), Some(still_pair));
+            assert!((report.self_distance().expect("self on") - distance).abs() < 1e-7);
+            named += 1;
+        }
+        let mut rates: Vec<f64> = (0..6).map(|_| rng.random_range(0.0..2.0)).collect();
+        assert_eq!(world.self_pair_rate(still, &rates), 0.0);
+        let with_first: Vec<f64> = (0..pairs.len())
+            .map(|index| world.self_pair_rate(index, &rates))
+            .collect();
+        rates[0] = 0.0;
+        for (index, &[a, b]) in pairs.iter().enumerate() {
+            if b == COLUMN_INDEX {
+                let without = world.self_pair_rate(index, &rates);
+                assert_eq!(without, with_first[index], "pair {a},{b}");
+            }
+        }
+    }
+    assert!(named > 0, "no configuration had the still pair closest");
+}
+
 #[test]
 fn proven_edges_hold_under_a_dense_check_of_floor_column_and_arm() {
     let robot = puma();

@@ -274,9 +274,10 @@ impl CollisionWorld {
         scratch.weights.clear();
         scratch.weights.extend_from_slice(weights);
         scratch.pair_weights.clear();
-        scratch
-            .pair_weights
-            .extend(self.checked_pairs().map(|[a, b]| weights[a] + weights[b]));
+        scratch.pair_weights.extend(self.pairs().iter().map(|p| {
+            let [a, b] = p.cylinders;
+            weights[a] + weights[b]
+        }));
         scratch.pair_weights_pending = false;
         self.cover(span, config_at, None, scratch)
     }

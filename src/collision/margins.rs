@@ -212,7 +212,11 @@ impl CollisionWorld {
     /// The exact closest checked self pair; pairs whose capsules are already farther than the
     /// best so far are skipped.
     pub(super) fn closest_pair(&self, cylinders: &[PosedCylinder]) -> Option<SelfDistance> {
-        let mut best: Option<SelfDistance> = None;
+        let mut best = self
+            .still_pairs()
+            .iter()
+            .copied()
+            .min_by(|x, y| x.distance.total_cmp(&y.distance));
         for pair in self.pairs() {
             let [a, b] = pair.cylinders;
             let best_distance = best.map_or(f64::INFINITY, |s| s.distance);

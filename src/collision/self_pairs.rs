@@ -23,11 +23,18 @@
 //!   w_ab = min over m in [fa, fb] of Σ_{j in [fa, m)} |Δq_j| Ra_j + Σ_{j in [m, fb)} |Δq_j| Rb_j
 //! per unit of edge parameter. Joints below fa move both together and do not count. The
 //! bounds hold for every configuration, so w_ab holds along the whole edge.
+//!
+//! A joint that turns one of the two cylinders about that cylinder's own axis changes
+//! nothing the distance depends on and counts with both radii 0: joint fa when its axis is
+//! a's axis (it turns everything past a about a solid of revolution's axis, as the first
+//! joint turns the arm about the base column's), and a joint that turns b about b's axis (a
+//! joint housing turning on its own joint). A pair all of whose joints are such is still: its
+//! distance is the same in every configuration (the shoulder housing and the column).
 
 use super::distance::cylinder_cylinder_distance;
 use super::world::CollisionWorld;
 use crate::robot::lanes::{self, F4};
-use crate::robot::{Convention, Robot};
+use crate::robot::{Axis, Convention, Robot};
 
 /// A checked pair and the radii of its motion bound.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,6 +51,14 @@ pub(super) struct CheckedPair {
 }
 
 impl CheckedPair {
+    /// Whether no joint changes the pair's distance (see the module comment).
+    pub fn is_still(&self) -> bool {
+        self.lower_radius
+            .iter()
+            .chain(&self.upper_radius)
+            .all(|&r| r == 0.0)
+    }
+
     /// The module comment's w_ab for joint changes (or speeds) `delta` (absolute values).
     ///
     /// One pass back for the upper sums of every split and one forward for the lower: the
@@ -175,6 +190,24 @@ pub(super) fn chain_length(robot: &Robot, from: usize, to: usize) -> f64 {
         .sum()
 }
 
+/// Whether frames `f` and `g` (1-based, 0 the base) share their z line in every
+/// configuration: one frame, or neighbours whose link has neither length nor twist, as the
+/// joint between them then only turns about that line and slides along it (exactly, in FK's
+/// arithmetic too: a twist of 0 has the sine 0 and the cosine 1).
+fn share_z_line(robot: &Robot, f: usize, g: usize) -> bool {
+    f == g || {
+        let link = &robot.links[f.min(g)];
+        f.abs_diff(g) == 1 && link.a == 0.0 && link.alpha == 0.0
+    }
+}
+
+/// Whether joint `joint`'s axis is the axis of `cylinder` (one on frame `frame`, along
+/// `axis`) in every configuration: turning about it leaves the cylinder, as a solid, where it
+/// is.
+pub(super) fn turns_about_axis_of(robot: &Robot, joint: usize, frame: usize, axis: usize) -> bool {
+    axis == Axis::Z.index() && share_z_line(robot, frame, axis_frame(robot.convention, joint))
+}
+
 /// Bound on the distance of a cylinder's points from its frame's origin.
 pub(super) fn reach(from: f64, to: f64, radius: f64) -> f64 {
     from.abs().max(to.abs()).hypot(radius)
@@ -220,20 +253,35 @@ pub(super) fn checked_pairs(world: &CollisionWorld, allowed: &[[usize; 2]]) -> V
             } else {
                 (b, a)
             };
-            let low = &robot.cylinders[lower];
-            let high_frame = robot.cylinders[upper].frame;
-            let joints = low.frame..high_frame;
+            let (low, high) = (&robot.cylinders[lower], &robot.cylinders[upper]);
+            let joints = low.frame..high.frame;
             let low_reach = reach(low.from, low.to, low.radius);
+            // Joints that leave the distance as it is count with neither radius.
+            let counts = |j: usize| {
+                !turns_about_axis_of(robot, j, low.frame, low.axis.index())
+                    && !turns_about_axis_of(robot, j, high.frame, high.axis.index())
+            };
             CheckedPair {
                 cylinders: [a, b],
                 first_joint: low.frame,
                 lower_radius: joints
                     .clone()
                     .map(|j| {
-                        chain_length(robot, low.frame, axis_frame(robot.convention, j)) + low_reach
+                        let radius =
+                            chain_length(robot, low.frame, axis_frame(robot.convention, j))
+                                + low_reach;
+                        if counts(j) { radius } else { 0.0 }
                     })
                     .collect(),
-                upper_radius: joints.map(|j| world.motion_radius(upper, j)).collect(),
+                upper_radius: joints
+                    .map(|j| {
+                        if counts(j) {
+                            world.motion_radius(upper, j)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
             }
         })
         .collect()

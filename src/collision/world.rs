@@ -3,11 +3,14 @@
 
 use nalgebra::Point3;
 
-use super::contact::PairDistance;
-use super::self_pairs::{self, CheckedPair, PairRadii, axis_frame, chain_length, reach};
+use super::contact::{PairDistance, SelfDistance};
+use super::distance::cylinder_cylinder_distance;
+use super::self_pairs::{
+    self, CheckedPair, PairRadii, axis_frame, chain_length, reach, turns_about_axis_of,
+};
 use super::shapes::{Ball, Obstacle, PosedCylinder, enclosing_radius};
 use crate::robot::lanes::{self, F4};
-use crate::robot::{Axis, Convention, Pose, Robot};
+use crate::robot::{Pose, Robot};
 
 /// What besides the obstacles the robot must keep the clearance from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,8 +94,17 @@ pub struct CollisionWorld {
     options: WorldOptions,
     /// The robot's pairs that are not checked (derived or from the robot file).
     allowed: Vec<[usize; 2]>,
-    /// The checked self pairs; empty when self-collision is off.
+    /// Every checked self pair (lower index first), for the exact reports; empty when
+    /// self-collision is off.
+    checked: Vec<[usize; 2]>,
+    /// The checked pairs that the hot path measures: all but the still ones that keep the
+    /// clearance.
     pairs: Vec<CheckedPair>,
+    /// The checked pairs whose distance no joint changes (see `self_pairs`) and that keep the
+    /// clearance, with that distance, measured once: they can never collide, and one of them
+    /// (the shoulder housing over the column, whose capsules touch) had run the cylinders'
+    /// GJK in every check.
+    still_pairs: Vec<SelfDistance>,
     /// Their motion-bound radii side by side, for every edge's pair weights.
     pair_radii: PairRadii,
 }
@@ -128,7 +140,9 @@ impl CollisionWorld {
             motion_lanes,
             options: WorldOptions::BALLS_ONLY,
             allowed: Vec::new(),
+            checked: Vec::new(),
             pairs: Vec::new(),
+            still_pairs: Vec::new(),
             pair_radii,
         };
         world.fixed_nearest = world.nearest_to_fixed();
@@ -138,12 +152,28 @@ impl CollisionWorld {
     /// The same world with the floor and self-collision set by `options`.
     pub fn with_world(mut self, options: WorldOptions) -> Self {
         self.options = options;
+        self.allowed.clear();
+        self.checked.clear();
+        self.pairs.clear();
+        self.still_pairs.clear();
         if options.self_collision {
             self.allowed = self_pairs::allowed_pairs(&self.robot, self.clearance);
-            self.pairs = self_pairs::checked_pairs(&self, &self.allowed);
-        } else {
-            self.allowed.clear();
-            self.pairs.clear();
+            let at_zero = self
+                .pose_cylinders(&vec![0.0; self.robot.dof()], &mut Scratch::default())
+                .to_vec();
+            for pair in self_pairs::checked_pairs(&self, &self.allowed) {
+                let [a, b] = pair.cylinders;
+                self.checked.push(pair.cylinders);
+                let distance = cylinder_cylinder_distance(&at_zero[a], &at_zero[b]);
+                if pair.is_still() && distance >= self.clearance {
+                    self.still_pairs.push(SelfDistance {
+                        cylinders: pair.cylinders,
+                        distance,
+                    });
+                } else {
+                    self.pairs.push(pair);
+                }
+            }
         }
         self.pair_radii = PairRadii::new(&self.pairs, self.robot.dof());
         self
@@ -171,7 +201,7 @@ impl CollisionWorld {
 
     /// The self pairs that are checked (lower index first); empty when self-collision is off.
     pub fn checked_pairs(&self) -> impl Iterator<Item = [usize; 2]> + '_ {
-        self.pairs.iter().map(|p| p.cylinders)
+        self.checked.iter().copied()
     }
 
     /// The pairs on different frames that are not checked; empty when self-collision is off.
@@ -183,7 +213,11 @@ impl CollisionWorld {
     /// order) changes when joint j changes by at most `joint_rates[j]` per unit: the bound
     /// the edge proofs divide that pair's margin by (derived in `self_pairs`).
     pub fn self_pair_rate(&self, index: usize, joint_rates: &[f64]) -> f64 {
-        self.pairs[index].weight(joint_rates)
+        let cylinders = self.checked[index];
+        self.pairs
+            .iter()
+            .find(|p| p.cylinders == cylinders)
+            .map_or(0.0, |p| p.weight(joint_rates))
     }
 
     /// Bound on how far cylinder k (the solid) moves per radian of joint j: the distance of
@@ -259,8 +293,14 @@ impl CollisionWorld {
         self.fixed_nearest[k]
     }
 
+    /// The checked pairs the hot path measures (see the field).
     pub(super) fn pairs(&self) -> &[CheckedPair] {
         &self.pairs
+    }
+
+    /// The still pairs that keep the clearance, with their distance (see the field).
+    pub(super) fn still_pairs(&self) -> &[SelfDistance] {
+        &self.still_pairs
     }
 
     pub(super) fn pair_radii(&self) -> &PairRadii {
@@ -300,20 +340,15 @@ fn active_obstacles(obstacles: &[Obstacle], ignored: &[usize]) -> Vec<(usize, Ob
 /// Upper bounds, per joint, on the distance from the joint's axis to any point of the
 /// cylinder, valid for every configuration: the chain's translation lengths from the axis
 /// point to the cylinder's frame plus the cylinder's reach from that frame's origin. Joints
-/// that do not move the cylinder as a solid get 0: those past its frame, and in modified DH
-/// the joint that turns its frame about the frame's z when the cylinder lies on that z (a
-/// joint housing turning about its own axis). Distances depend only on the solid, so that
-/// joint changes none of them.
+/// that do not move the cylinder as a solid get 0: those past its frame, and a joint whose
+/// axis is the cylinder's own (a joint housing turning about its axis; see
+/// `self_pairs::turns_about_axis_of`). Distances depend only on the solid, so such a joint
+/// changes none of them.
 fn motion_radii(robot: &Robot, slot: &CylinderSlot) -> Vec<f64> {
     let reach = reach(slot.from, slot.from + slot.length, slot.radius);
-    let turns_about_own_axis = |joint: usize| {
-        robot.convention == Convention::Modified
-            && axis_frame(robot.convention, joint) == slot.frame
-            && slot.axis == Axis::Z.index()
-    };
     (0..robot.dof())
         .map(|joint| {
-            if joint >= slot.frame || turns_about_own_axis(joint) {
+            if joint >= slot.frame || turns_about_axis_of(robot, joint, slot.frame, slot.axis) {
                 return 0.0;
             }
             chain_length(robot, axis_frame(robot.convention, joint), slot.frame) + reach
