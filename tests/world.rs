@@ -496,7 +496,10 @@ fn no_pair_with_the_column_depends_on_the_first_joint_and_the_shoulder_housing_i
     let world = physical(robot.clone(), &[]);
     let pairs: Vec<[usize; 2]> = world.checked_pairs().collect();
     let still_pair = [SHOULDER_HOUSING, COLUMN_INDEX];
-    let still = pairs.iter().position(|&p| p == still_pair).expect("checked");
+    let still = pairs
+        .iter()
+        .position(|&p| p == still_pair)
+        .expect("checked");
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     let at_zero = solids(&robot, &[0.0; 6]);
     let distance = solid_distance(&at_zero[SHOULDER_HOUSING], &at_zero[COLUMN_INDEX], 1e-9);
