@@ -160,22 +160,23 @@ impl EdgeScratch {
 }
 
 impl CollisionWorld {
-    /// The margins of `q` for every edge from it that is at most `reach` long in joint space,
-    /// measured as far as such an edge can use (every obstacle and the floor, each checked
-    /// pair by its bounding spheres, capsules or, where the capsules come closer than the
-    /// clearance, its cylinders); `None` when `q` is not free. Each such edge gets from them
-    /// at least the start radius a check of `q` would give it, without that check; a longer
-    /// edge gets a smaller one.
+    /// The margins of `q` for every edge from it that moves each joint j by at most
+    /// `joint_reach[j]` (finite), measured as far as such an edge can use (every obstacle and
+    /// the floor, each checked pair by its bounding spheres, capsules or, where the capsules
+    /// come closer than the clearance, its cylinders); `None` when `q` is not free. Each such
+    /// edge gets from them at least the start radius a check of `q` would give it, without
+    /// that check; a longer edge gets a smaller one.
     pub fn margins_at(
         &self,
         q: &[f64],
-        reach: f64,
+        joint_reach: &[f64],
         scratch: &mut EdgeScratch,
     ) -> Option<ConfigMargins> {
-        // An edge no longer than `reach` moves each joint by at most `reach`, so these weights
-        // bound its own: a margin beyond a weight gives it a radius beyond the whole edge.
+        debug_assert!(joint_reach.iter().all(|r| r.is_finite() && *r >= 0.0));
+        // These weights bound such an edge's own: a margin beyond a weight gives it a radius
+        // beyond the whole edge.
         scratch.joint_rates.clear();
-        scratch.joint_rates.resize(self.robot().dof(), reach);
+        scratch.joint_rates.extend_from_slice(joint_reach);
         self.weights_from_joint_rates(scratch);
         self.pair_weights(scratch);
         let clearance = self.clearance();
@@ -755,14 +756,6 @@ mod tests {
     /// configuration that is not free has none.
     #[test]
     fn full_margins_save_the_start_check() {
-        const REACH: f64 = 0.8;
-        let distance = |a: &[f64], b: &[f64]| {
-            a.iter()
-                .zip(b)
-                .map(|(x, y)| (x - y).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        };
         let mut rng = ChaCha8Rng::seed_from_u64(29);
         let (mut edges, mut at_end, mut not_free) = (0, 0, 0);
         let (mut fresh_checks, mut known_checks) = (0, 0);
@@ -772,6 +765,8 @@ mod tests {
                 let world = scene.collision_world().with_world(options);
                 let limits = world.robot().limits();
                 let mut scratch = EdgeScratch::default();
+                // Each joint its own reach, as RRT-Connect's weighted steps give them.
+                let reach: Vec<f64> = limits.iter().map(|_| rng.random_range(0.3..1.2)).collect();
                 let random = |rng: &mut ChaCha8Rng| -> Vec<f64> {
                     limits
                         .iter()
@@ -781,7 +776,7 @@ mod tests {
                 for _ in 0..500 {
                     let a = random(&mut rng);
                     let free = world.is_free(&a, &mut Scratch::default());
-                    let Some(margins) = world.margins_at(&a, REACH, &mut scratch) else {
+                    let Some(margins) = world.margins_at(&a, &reach, &mut scratch) else {
                         assert!(!free, "{name}: {a:?} is free");
                         not_free += 1;
                         continue;
@@ -806,7 +801,13 @@ mod tests {
                     }
                     // Short edges, and as long as the margins serve.
                     let towards = random(&mut rng);
-                    let step = rng.random_range(0.2..1.0) * REACH / distance(&a, &towards);
+                    let within = a
+                        .iter()
+                        .zip(&towards)
+                        .zip(&reach)
+                        .map(|((x, y), r)| r / (y - x).abs())
+                        .fold(f64::INFINITY, f64::min);
+                    let step = rng.random_range(0.2..1.0) * within;
                     let b: Vec<f64> = a
                         .iter()
                         .zip(&towards)

@@ -1,10 +1,12 @@
 //! RRT-Connect (Kuffner & LaValle): two trees, one from each end; each iteration extends one
 //! toward a sample and greedily connects the other to the new node, then they swap roles.
+//! Nearness and steps are measured in the lever-weighted joint metric (`metric`).
 
 use super::config::PlannerConfig;
-use super::events::{NO_NODE, Refusal};
+use super::events::{EventLog, NO_NODE, Refusal};
+use super::metric::JointMetric;
 use super::nearest::NearestIndex;
-use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, steer_into};
+use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, distance};
 use crate::collision::CollisionWorld;
 
 /// The two trees of a bidirectional search, their nodes kept in the run's log.
@@ -15,6 +17,25 @@ pub(super) struct Trees {
     /// When the trees met: the start tree's node and the goal tree's node of the free edge
     /// that joins them.
     pub joined: Option<(u32, u32)>,
+    /// The metric the indices hold their points in.
+    metric: JointMetric,
+}
+
+impl Trees {
+    /// The start tree's node nearest `goal` in the search's metric, with its joint-space
+    /// distance to it.
+    pub fn nearest_to(&self, log: &EventLog, goal: &[f64]) -> Nearest {
+        let mut scaled = Vec::with_capacity(goal.len());
+        self.metric.scaled_into(goal, &mut scaled);
+        let (id, _) = self.index[0]
+            .nearest(&scaled)
+            .expect("the tree has its root");
+        let q = log.node(id as usize).to_vec();
+        Nearest {
+            gap: distance(&q, goal),
+            q,
+        }
+    }
 }
 
 /// Grows two trees from `start` and `goal` until they meet or the iterations are spent.
@@ -25,19 +46,25 @@ pub(super) fn connect_trees(
     config: &PlannerConfig,
 ) -> Trees {
     let dof = run.log.dof;
+    let metric = JointMetric::of(run.prover.world);
+    // Kept across iterations: the configurations an iteration steers between, and one in the
+    // index's coordinates.
+    let mut sample = Vec::with_capacity(dof);
+    let (mut q_new, mut q_step) = (Vec::with_capacity(dof), Vec::with_capacity(dof));
+    let mut scaled = Vec::with_capacity(dof);
     let mut trees = [NearestIndex::new(dof), NearestIndex::new(dof)];
     let roots = [
         run.log.add_node(start, NO_NODE, 0),
         run.log.add_node(goal, NO_NODE, 1),
     ];
-    trees[0].insert(start, roots[0]);
-    trees[1].insert(goal, roots[1]);
-    for root in roots {
-        run.prover.measure_root(&run.log, root, config.range);
+    for (tree, (q, root)) in trees.iter_mut().zip([(start, roots[0]), (goal, roots[1])]) {
+        metric.scaled_into(q, &mut scaled);
+        tree.insert(&scaled, root);
     }
-    // Kept across iterations: the configurations an iteration steers between.
-    let mut sample = Vec::with_capacity(dof);
-    let (mut q_new, mut q_step) = (Vec::with_capacity(dof), Vec::with_capacity(dof));
+    let reach = metric.joint_reach(config.range, &run.prover.world.robot().limits());
+    for root in roots {
+        run.prover.measure_root(&run.log, root, &reach);
+    }
     let mut joined: Option<(u32, u32)> = None;
     let mut active = 0usize;
 
@@ -48,8 +75,9 @@ pub(super) fn connect_trees(
         let other_root = run.log.node(roots[1 - active] as usize);
         run.sampler
             .biased(config.effective_goal_bias(), other_root, &mut sample);
-        let (near, _) = trees[active].nearest(&sample).expect("trees have roots");
-        steer_into(
+        metric.scaled_into(&sample, &mut scaled);
+        let (near, _) = trees[active].nearest(&scaled).expect("trees have roots");
+        metric.steer_into(
             run.log.node(near as usize),
             &sample,
             config.range,
@@ -68,13 +96,14 @@ pub(super) fn connect_trees(
         }
         let new = run.log.add_node(&q_new, near, active as u8);
         run.prover.keep_end(&run.log, new);
-        trees[active].insert(&q_new, new);
+        metric.scaled_into(&q_new, &mut scaled);
+        trees[active].insert(&scaled, new);
 
         // Connect: step the other tree toward q_new until it arrives or is stopped.
         let other = 1 - active;
-        let (mut tip, _) = trees[other].nearest(&q_new).expect("trees have roots");
+        let (mut tip, _) = trees[other].nearest(&scaled).expect("trees have roots");
         loop {
-            let arrived = steer_into(
+            let arrived = metric.steer_into(
                 run.log.node(tip as usize),
                 &q_new,
                 config.range,
@@ -89,7 +118,8 @@ pub(super) fn connect_trees(
             }
             let id = run.log.add_node(&q_step, tip, other as u8);
             run.prover.keep_end(&run.log, id);
-            trees[other].insert(&q_step, id);
+            metric.scaled_into(&q_step, &mut scaled);
+            trees[other].insert(&scaled, id);
             tip = id;
         }
         run.log
@@ -103,6 +133,7 @@ pub(super) fn connect_trees(
         index: trees,
         roots,
         joined,
+        metric,
     }
 }
 
@@ -127,7 +158,7 @@ pub fn rrt_connect(
             path.extend(back);
             Ok(path)
         }
-        None => Err(Nearest::in_index(&trees.index[0], &run.log, goal)),
+        None => Err(trees.nearest_to(&run.log, goal)),
     };
     run.finish(found, Vec::new())
 }

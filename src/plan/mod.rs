@@ -4,6 +4,7 @@ mod config;
 mod connect;
 mod events;
 mod goal;
+mod metric;
 mod nearest;
 mod rrt;
 mod search;

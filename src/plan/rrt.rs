@@ -42,8 +42,8 @@ pub fn goal_steered_rrt(
     let root = run.log.add_node(start, NO_NODE, 0);
     index.insert(start, root);
     // A step is `step` times the sum of two unit vectors, one scaled by Kp.
-    run.prover
-        .measure_root(&run.log, root, config.step * (1.0 + config.kp.abs()));
+    let reach = vec![config.step * (1.0 + config.kp.abs()); robot.dof()];
+    run.prover.measure_root(&run.log, root, &reach);
 
     let goal_direction = unit(
         &start

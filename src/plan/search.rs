@@ -9,7 +9,6 @@ use rand_chacha::ChaCha8Rng;
 
 use super::config::PlannerConfig;
 use super::events::EventLog;
-use super::nearest::NearestIndex;
 use crate::collision::{CollisionWorld, ConfigMargins, Contact, EdgeReport, EdgeScratch};
 
 /// Counts every configuration check and proven edge of one query, and keeps the tree nodes'
@@ -63,14 +62,14 @@ impl<'w> Prover<'w> {
         self.keep(node, margins);
     }
 
-    /// Measures and keeps the margins of a node no edge reached, a root, for edges up to
-    /// `reach` long: 11–50 % of a search's edges start at one (a third on narrow, counted on
-    /// the shipped scenes), and each checked it again.
-    pub fn measure_root(&mut self, log: &EventLog, node: u32, reach: f64) {
+    /// Measures and keeps the margins of a node no edge reached, a root, for edges that move
+    /// joint j by up to `joint_reach[j]`: 11–50 % of a search's edges start at one (a third on
+    /// narrow, counted on the shipped scenes), and each checked it again.
+    pub fn measure_root(&mut self, log: &EventLog, node: u32, joint_reach: &[f64]) {
         self.checks += 1;
-        let margins = self
-            .world
-            .margins_at(log.node(node as usize), reach, &mut self.scratch);
+        let margins =
+            self.world
+                .margins_at(log.node(node as usize), joint_reach, &mut self.scratch);
         self.keep(node, margins);
     }
 
@@ -237,17 +236,6 @@ pub struct SearchResult {
 pub(super) struct Nearest {
     pub q: Vec<f64>,
     pub gap: f64,
-}
-
-impl Nearest {
-    /// The node of `index` nearest `goal` in joint space.
-    pub(super) fn in_index(index: &NearestIndex, log: &EventLog, goal: &[f64]) -> Nearest {
-        let (id, d2) = index.nearest(goal).expect("the tree has its root");
-        Nearest {
-            q: log.node(id as usize).to_vec(),
-            gap: d2.sqrt(),
-        }
-    }
 }
 
 /// Counters a running search publishes for another thread to read (a window's progress

@@ -10,9 +10,7 @@ use super::config::PlannerConfig;
 use super::connect::connect_trees;
 use super::events::{EventLog, NO_NODE, Refusal};
 use super::nearest::NearestIndex;
-use super::search::{
-    Nearest, Progress, Prover, Sampler, SearchResult, SearchRun, branch, distance, steer,
-};
+use super::search::{Progress, Prover, Sampler, SearchResult, SearchRun, branch, distance, steer};
 use crate::collision::CollisionWorld;
 
 /// Volume of the unit ball in `d` dimensions.
@@ -304,7 +302,7 @@ pub fn rrt_star(
     // wander, then RRT* improves it within the rest of the budget.
     let trees = connect_trees(&mut run, start, goal, config);
     let Some(joined) = trees.joined else {
-        let nearest = Nearest::in_index(&trees.index[0], &run.log, goal);
+        let nearest = trees.nearest_to(&run.log, goal);
         return run.finish(Err(nearest), Vec::new());
     };
     let goal_node = trees.roots[1];
