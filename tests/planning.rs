@@ -574,3 +574,55 @@ fn rrt_star_solves_the_narrow_scene_whenever_rrt_connect_does_and_only_improves(
     }
     assert_eq!(solved, 5, "RRT-Connect solves every seed within the budget");
 }
+
+/// RRT-Connect extends the tree with fewer nodes (the two taking turns while they are as
+/// large), read back from the log: on narrow the start tree, which begins threaded through
+/// the slot, stays the smaller and gets most of the extensions.
+#[test]
+fn rrt_connect_extends_the_smaller_tree() {
+    let scene = builtin_scene("narrow").unwrap();
+    let world = scene.collision_world();
+    let goal = scene.goal_configuration().unwrap();
+    let mut start_tree_share = Vec::new();
+    for seed in 1..=8 {
+        let config = PlannerConfig {
+            algorithm: Algorithm::RrtConnect,
+            seed,
+            ..scene.planner.clone()
+        };
+        let result = search(&world, &scene.start, &goal, &config);
+        assert!(result.path.is_ok(), "seed {seed}");
+        let log = &result.log;
+        let mut sizes = [1usize, 1];
+        let mut previous: Option<u8> = None;
+        let mut from_start = 0;
+        for (k, event) in log.events.iter().enumerate() {
+            let expected = match sizes[0].cmp(&sizes[1]) {
+                std::cmp::Ordering::Less => 0,
+                std::cmp::Ordering::Greater => 1,
+                std::cmp::Ordering::Equal => previous.map_or(0, |p| 1 - p),
+            };
+            assert_eq!(
+                event.tree, expected,
+                "seed {seed}, iteration {k}, sizes {sizes:?}"
+            );
+            from_start += usize::from(event.tree == 0);
+            // The nodes this iteration added, its own and the connect's, by their trees.
+            let before = if k == 0 {
+                2
+            } else {
+                log.events[k - 1].nodes_after as usize
+            };
+            for node in before..event.nodes_after as usize {
+                sizes[log.node_tree[node] as usize] += 1;
+            }
+            previous = Some(event.tree);
+        }
+        start_tree_share.push(from_start as f64 / log.events.len() as f64);
+    }
+    let mean = start_tree_share.iter().sum::<f64>() / start_tree_share.len() as f64;
+    assert!(
+        mean > 0.6,
+        "start tree's share of extensions {start_tree_share:?}"
+    );
+}

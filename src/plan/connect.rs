@@ -1,6 +1,11 @@
 //! RRT-Connect (Kuffner & LaValle): two trees, one from each end; each iteration extends one
-//! toward a sample and greedily connects the other to the new node, then they swap roles.
-//! Nearness and steps are measured in the lever-weighted joint metric (`metric`).
+//! toward a sample and greedily connects the other to the new node. The next iteration
+//! extends the tree with fewer nodes, the two taking turns while they are as large (LaValle's
+//! balanced bidirectional search): a tree that its extensions cannot grow, one trapped in a
+//! narrow passage, gets the attempts it needs, where strict turns gave it only every other
+//! one. Nearness and steps are measured in the lever-weighted joint metric (`metric`).
+
+use std::cmp::Ordering;
 
 use super::config::PlannerConfig;
 use super::events::{EventLog, NO_NODE, Refusal};
@@ -91,7 +96,7 @@ pub(super) fn connect_trees(
         if let Some(refusal) = refusal {
             run.log
                 .record_refused(&sample, active as u8, near, &q_new, refusal);
-            active = 1 - active;
+            active = next_tree(&trees, active);
             continue;
         }
         let new = run.log.add_node(&q_new, near, active as u8);
@@ -127,13 +132,23 @@ pub(super) fn connect_trees(
         if joined.is_some() {
             break;
         }
-        active = other;
+        active = next_tree(&trees, active);
     }
     Trees {
         index: trees,
         roots,
         joined,
         metric,
+    }
+}
+
+/// The tree the next iteration extends: the smaller, or the other one after `active` while
+/// they are as large.
+fn next_tree(trees: &[NearestIndex; 2], active: usize) -> usize {
+    match trees[0].len().cmp(&trees[1].len()) {
+        Ordering::Less => 0,
+        Ordering::Greater => 1,
+        Ordering::Equal => 1 - active,
     }
 }
 

@@ -148,7 +148,10 @@ mod tests {
                 }
             }
             for j in 0..a.len() {
-                assert!((out[j] - a[j]).abs() <= reach[j] * (1.0 + 1e-12), "joint {j}");
+                assert!(
+                    (out[j] - a[j]).abs() <= reach[j] * (1.0 + 1e-12),
+                    "joint {j}"
+                );
             }
         }
         assert!(arrived > 100 && arrived < 1900, "{arrived}");
