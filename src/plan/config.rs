@@ -38,7 +38,9 @@ pub struct PlannerConfig {
     /// Probability of sampling the goal instead of a uniform sample; `None` takes the
     /// algorithm's default (0 for the goal-steered RRT, which steers by Kp instead).
     pub goal_bias: Option<f64>,
-    /// Longest extension of RRT-Connect and RRT*, radians (edges are proven, so it can be long).
+    /// Longest extension of RRT-Connect and RRT*, radians (edges are proven, so it can be long):
+    /// RRT-Connect's (and so RRT*'s until its trees meet) in the lever-weighted joint metric of
+    /// `metric`, RRT*'s own in joint space.
     pub range: f64,
     /// RRT*: stop improving after this many milliseconds (None: only the iteration budget).
     pub time_budget_ms: Option<f64>,
