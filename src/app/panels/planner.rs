@@ -23,8 +23,9 @@ const CLEARANCE_HINT: &str = "All planners: how far every link keeps from every 
     each edge and the smoothed trajectory are proven to keep it.";
 const SEED_HINT: &str = "All planners: the random sequence. The same seed plans the same \
     path again.";
-const RANGE_HINT: &str = "rrt-connect and rrt-star: the longest extension in joint space \
-    (edges are proven, so it can be long). rrt uses Step.";
+const RANGE_HINT: &str = "rrt-connect and rrt-star: the longest extension in joint space, \
+    rrt-connect's with each joint weighted by its lever arm (a degree at the shoulder counts \
+    more than one at the wrist); edges are proven, so it can be long. rrt uses Step.";
 
 pub enum Action {
     Plan,
