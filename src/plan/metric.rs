@@ -11,6 +11,7 @@
 //! moves no cylinder (the Puma's last, which turns its flange about its own axis) weighs 0: no
 //! collision depends on it, and a step carries it along with the others.
 
+use super::search::steer_by;
 use crate::collision::CollisionWorld;
 
 /// Per-joint weights of the weighted Euclidean metric.
@@ -54,7 +55,6 @@ impl JointMetric {
     /// `from` moved toward `to` by at most `range` in this metric, written to `out`; `true`
     /// when it reached `to`.
     pub fn steer_into(&self, from: &[f64], to: &[f64], range: f64, out: &mut Vec<f64>) -> bool {
-        out.clear();
         let d = from
             .iter()
             .zip(to)
@@ -62,13 +62,7 @@ impl JointMetric {
             .map(|((a, b), w)| (w * (b - a)).powi(2))
             .sum::<f64>()
             .sqrt();
-        if d <= range {
-            out.extend_from_slice(to);
-            return true;
-        }
-        let t = range / d;
-        out.extend(from.iter().zip(to).map(|(a, b)| a + t * (b - a)));
-        false
+        steer_by(from, to, d, range, out)
     }
 
     /// The most a step of `range` can move each joint: `range` over its weight, and no more

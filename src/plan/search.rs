@@ -145,8 +145,13 @@ pub fn distance(a: &[f64], b: &[f64]) -> f64 {
 /// `from` moved toward `to` by at most `range`, written to `out`; `true` when it reached `to`.
 /// Into a buffer the caller keeps: a search steers once or twice an iteration.
 pub(super) fn steer_into(from: &[f64], to: &[f64], range: f64, out: &mut Vec<f64>) -> bool {
+    steer_by(from, to, distance(from, to), range, out)
+}
+
+/// [`steer_into`] in any metric: `d` is the distance from `from` to `to` in it, and the step
+/// along the straight joint-space line covers at most `range` of it.
+pub(super) fn steer_by(from: &[f64], to: &[f64], d: f64, range: f64, out: &mut Vec<f64>) -> bool {
     out.clear();
-    let d = distance(from, to);
     if d <= range {
         out.extend_from_slice(to);
         return true;
