@@ -828,3 +828,28 @@ fn housings_do_not_move_with_the_joint_that_turns_them_about_their_axis() {
         }
     }
 }
+
+/// The first violation, measured only where the pruned check finds one, is the exact
+/// report's, contact and distance alike.
+#[test]
+fn the_first_violation_is_the_exact_reports() {
+    let robot = puma();
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let (mut free, mut colliding) = (0, 0);
+    for round in 0..40 {
+        let world = physical(robot.clone(), &random_balls(round % 6, &mut rng));
+        for _ in 0..50 {
+            let q = random_q(&mut rng);
+            let exact = world.check(&q).violations.first().copied();
+            assert_eq!(world.first_violation(&q), exact, "{q:?}");
+            match exact {
+                None => free += 1,
+                Some(_) => colliding += 1,
+            }
+        }
+    }
+    assert!(
+        free > 300 && colliding > 300,
+        "{free} free, {colliding} colliding"
+    );
+}

@@ -54,6 +54,16 @@ impl CheckReport {
 }
 
 impl CollisionWorld {
+    /// The first contact of [`Self::check`]'s violations, measured only where the pruned
+    /// [`Self::is_free`] finds one: the exact report measures every pair to the end, which
+    /// with the self pairs was a third of a short search's time for its two endpoints.
+    pub fn first_violation(&self, q: &[f64]) -> Option<Contact> {
+        if self.is_free(q, &mut Scratch::default()) {
+            return None;
+        }
+        self.check(q).violations.first().copied()
+    }
+
     /// The exact report for one configuration.
     pub fn check(&self, q: &[f64]) -> CheckReport {
         let mut scratch = Scratch::default();

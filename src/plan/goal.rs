@@ -39,12 +39,11 @@ pub fn resolve_goal(
             }
             let mut first_failure = None;
             for q in &solutions {
-                let report = world.check(q);
-                match report.violations.first() {
+                match world.first_violation(q) {
                     None => return Ok(q.clone()),
                     Some(contact) => {
                         first_failure
-                            .get_or_insert(Failure::GoalCollides(*contact, world.clearance()));
+                            .get_or_insert(Failure::GoalCollides(contact, world.clearance()));
                     }
                 }
             }

@@ -39,11 +39,11 @@ fn check_endpoints(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Resul
     if let Some(j) = outside(goal) {
         return Err(Failure::GoalOutsideLimits(j));
     }
-    if let Some(contact) = world.check(start).violations.first() {
-        return Err(Failure::StartCollides(*contact, world.clearance()));
+    if let Some(contact) = world.first_violation(start) {
+        return Err(Failure::StartCollides(contact, world.clearance()));
     }
-    if let Some(contact) = world.check(goal).violations.first() {
-        return Err(Failure::GoalCollides(*contact, world.clearance()));
+    if let Some(contact) = world.first_violation(goal) {
+        return Err(Failure::GoalCollides(contact, world.clearance()));
     }
     Ok(())
 }
