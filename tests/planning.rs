@@ -576,8 +576,9 @@ fn rrt_star_solves_the_narrow_scene_whenever_rrt_connect_does_and_only_improves(
 }
 
 /// RRT-Connect extends the tree with fewer nodes (the two taking turns while they are as
-/// large), read back from the log: on narrow the start tree, which begins threaded through
-/// the slot, stays the smaller and gets most of the extensions.
+/// large, and the other taking one after every 16 refusals in a row), read back from the log:
+/// on narrow the start tree, which begins threaded through the slot, stays the smaller and
+/// gets most of the extensions.
 #[test]
 fn rrt_connect_extends_the_smaller_tree() {
     let scene = builtin_scene("narrow").unwrap();
@@ -595,18 +596,26 @@ fn rrt_connect_extends_the_smaller_tree() {
         let log = &result.log;
         let mut sizes = [1usize, 1];
         let mut previous: Option<u8> = None;
-        let mut from_start = 0;
+        let (mut from_start, mut refused_in_a_row, mut forced) = (0, 0, 0);
         for (k, event) in log.events.iter().enumerate() {
-            let expected = match sizes[0].cmp(&sizes[1]) {
-                std::cmp::Ordering::Less => 0,
-                std::cmp::Ordering::Greater => 1,
-                std::cmp::Ordering::Equal => previous.map_or(0, |p| 1 - p),
+            let expected = match (previous, sizes[0].cmp(&sizes[1])) {
+                (Some(p), _) if refused_in_a_row > 0 && refused_in_a_row % 16 == 0 => {
+                    forced += 1;
+                    1 - p
+                }
+                (_, std::cmp::Ordering::Less) => 0,
+                (_, std::cmp::Ordering::Greater) => 1,
+                (p, std::cmp::Ordering::Equal) => p.map_or(0, |p| 1 - p),
             };
             assert_eq!(
                 event.tree, expected,
                 "seed {seed}, iteration {k}, sizes {sizes:?}"
             );
             from_start += usize::from(event.tree == 0);
+            refused_in_a_row = match event.outcome {
+                Outcome::Added | Outcome::Reached => 0,
+                _ => refused_in_a_row + 1,
+            };
             // The nodes this iteration added, its own and the connect's, by their trees.
             let before = if k == 0 {
                 2
@@ -619,6 +628,10 @@ fn rrt_connect_extends_the_smaller_tree() {
             previous = Some(event.tree);
         }
         start_tree_share.push(from_start as f64 / log.events.len() as f64);
+        assert!(
+            forced > 0,
+            "seed {seed}: the other tree never took a forced turn"
+        );
     }
     let mean = start_tree_share.iter().sum::<f64>() / start_tree_share.len() as f64;
     assert!(

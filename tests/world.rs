@@ -10,7 +10,7 @@ use armviz::collision::{
     Ball, CollisionWorld, Contact, EdgeScratch, EdgeVerdict, FloorDistance, PairDistance, Scratch,
     SelfDistance, WorldOptions, balls, fit_cylinders_to_links, uncovered_links,
 };
-use armviz::robot::{Axis, LinkCylinder, Robot};
+use armviz::robot::{Axis, Convention, LinkCylinder, Robot};
 use armviz::scene::builtin_robot;
 use common::world::{
     IndependentWorld, independently_checked_pairs, rim_floor_height, sampled_floor_height,
@@ -852,4 +852,51 @@ fn the_first_violation_is_the_exact_reports() {
         free > 300 && colliding > 300,
         "{free} free, {colliding} colliding"
     );
+}
+
+/// Every joint the motion bounds leave out really leaves the solids where they are, in both
+/// DH conventions (the Puma's table read as standard DH too): a cylinder whose motion radius
+/// for a joint that moves its frame is 0 keeps its axis segment when that joint alone turns,
+/// and a pair whose rate ignores a joint keeps its distance, by the independent models.
+#[test]
+fn joints_the_bounds_leave_out_move_nothing_they_bound() {
+    let mut rng = ChaCha8Rng::seed_from_u64(44);
+    let mut left_out = [0usize; 2];
+    for convention in [Convention::Modified, Convention::Standard] {
+        let mut robot = puma();
+        robot.convention = convention;
+        let world = physical(robot.clone(), &[]);
+        let pairs: Vec<[usize; 2]> = world.checked_pairs().collect();
+        for _ in 0..100 {
+            let q = random_q(&mut rng);
+            let before = solids(&robot, &q);
+            for joint in 0..6 {
+                let mut turned = q.clone();
+                turned[joint] += rng.random_range(-PI..PI);
+                let after = solids(&robot, &turned);
+                for (k, cylinder) in robot.cylinders.iter().enumerate() {
+                    if joint < cylinder.frame && world.motion_radius(k, joint) == 0.0 {
+                        let (s, t) = (&before[k], &after[k]);
+                        let moved = (s.a - t.a).norm().max((s.b - t.b).norm());
+                        assert!(moved < 1e-12, "{convention:?}: joint {joint}, cylinder {k}");
+                        left_out[0] += 1;
+                    }
+                }
+                let mut unit = vec![0.0; 6];
+                unit[joint] = 1.0;
+                for (index, &[a, b]) in pairs.iter().enumerate() {
+                    if world.self_pair_rate(index, &unit) == 0.0 {
+                        let d0 = solid_distance(&before[a], &before[b], 1e-9);
+                        let d1 = solid_distance(&after[a], &after[b], 1e-9);
+                        assert!(
+                            (d0 - d1).abs() < 1e-7,
+                            "{convention:?}: joint {joint}, pair {a},{b}: {d0} vs {d1}"
+                        );
+                        left_out[1] += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(left_out[0] > 300 && left_out[1] > 3000, "{left_out:?}");
 }

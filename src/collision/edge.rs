@@ -74,7 +74,8 @@ impl EdgeReport {
 }
 
 /// Lower bounds on the margins (distance − clearance) of one free configuration, `q`: per
-/// cylinder against the static world, per checked self pair. Any edge from `q` gets its free
+/// cylinder against the static world, per self pair the hot path measures (the checked pairs
+/// but the still ones, which keep the clearance everywhere). Any edge from `q` gets its free
 /// radius there from these and its own weights, without checking `q` again: a search's edges
 /// start at tree nodes, which the edges that made them already checked.
 ///
@@ -117,7 +118,8 @@ fn radius_within(margins: &[f64], weights: &[f64], limit: f64) -> f64 {
 pub struct EdgeScratch {
     check: Scratch,
     margins: Vec<f64>,
-    /// The checked self pairs' margin bounds of the last check, in the world's pair order.
+    /// The measured self pairs' margin bounds of the last check, in the world's pair order
+    /// (`CollisionWorld::pairs`).
     pair_margins: Vec<f64>,
     /// The margins at the end of the last edge's span, valid while `end_valid` (the end
     /// checked free).
@@ -161,18 +163,22 @@ impl EdgeScratch {
 
 impl CollisionWorld {
     /// The margins of `q` for every edge from it that moves each joint j by at most
-    /// `joint_reach[j]` (finite), measured as far as such an edge can use (every obstacle and
-    /// the floor, each checked pair by its bounding spheres, capsules or, where the capsules
-    /// come closer than the clearance, its cylinders); `None` when `q` is not free. Each such
-    /// edge gets from them at least the start radius a check of `q` would give it, without
-    /// that check; a longer edge gets a smaller one.
+    /// `joint_reach[j]`, measured as far as such an edge can use (every obstacle and the floor,
+    /// each measured pair by its bounding spheres, capsules or, where the capsules come closer
+    /// than the clearance, its cylinders); `None` when `q` is not free, or when a reach is not
+    /// a finite number ≥ 0 (its weights would be NaN, which no radius test catches: the edges
+    /// from `q` then check it themselves). Each such edge gets from them at least the start
+    /// radius a check of `q` would give it, without that check; a longer edge gets a smaller
+    /// one.
     pub fn margins_at(
         &self,
         q: &[f64],
         joint_reach: &[f64],
         scratch: &mut EdgeScratch,
     ) -> Option<ConfigMargins> {
-        debug_assert!(joint_reach.iter().all(|r| r.is_finite() && *r >= 0.0));
+        if !joint_reach.iter().all(|r| r.is_finite() && *r >= 0.0) {
+            return None;
+        }
         // These weights bound such an edge's own: a margin beyond a weight gives it a radius
         // beyond the whole edge.
         scratch.joint_rates.clear();

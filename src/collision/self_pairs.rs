@@ -25,9 +25,10 @@
 //! bounds hold for every configuration, so w_ab holds along the whole edge.
 //!
 //! A joint that turns one of the two cylinders about that cylinder's own axis changes
-//! nothing the distance depends on and counts with both radii 0: joint fa when its axis is
-//! a's axis (it turns everything past a about a solid of revolution's axis, as the first
-//! joint turns the arm about the base column's), and a joint that turns b about b's axis (a
+//! nothing the distance depends on and counts with both radii 0: one whose axis is a's axis
+//! in every configuration (it turns everything past a about a solid of revolution's axis, as
+//! the first joint turns the arm about the base column's: joint fa, or in standard DH also
+//! fa+1 when link fa has neither length nor twist), and one that turns b about b's axis (a
 //! joint housing turning on its own joint). A pair all of whose joints are such is still: its
 //! distance is the same in every configuration (the shoulder housing and the column).
 

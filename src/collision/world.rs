@@ -79,7 +79,7 @@ pub struct CollisionWorld {
     active: Vec<(usize, Obstacle)>,
     /// Per cylinder that no joint moves (all its motion radii 0: those on the base, and a
     /// housing on the first joint's own axis, whose pose FK gives bit for bit the same at
-    /// every configuration), its nearest active obstacle, found once (`Some(None)` without
+    /// every configuration; see `self_pairs::turns_about_axis_of`), its nearest active obstacle, found once (`Some(None)` without
     /// obstacles); `None` for the cylinders that move.
     fixed_nearest: Vec<Option<Option<PairDistance>>>,
     clearance: f64,

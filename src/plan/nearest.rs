@@ -20,7 +20,8 @@ enum KdNode {
     },
 }
 
-/// Points with an item id each; Euclidean metric.
+/// Points with an item id each; Euclidean metric (RRT-Connect gives it its points in the
+/// coordinates of its lever-weighted metric, where that metric is Euclidean).
 #[derive(Debug, Clone)]
 pub struct NearestIndex {
     dof: usize,
