@@ -599,7 +599,7 @@ fn rrt_connect_extends_the_smaller_tree() {
         let (mut from_start, mut refused_in_a_row, mut forced) = (0, 0, 0);
         for (k, event) in log.events.iter().enumerate() {
             let expected = match (previous, sizes[0].cmp(&sizes[1])) {
-                (Some(p), _) if refused_in_a_row > 0 && refused_in_a_row % 16 == 0 => {
+                (Some(p), _) if refused_in_a_row > 0 && refused_in_a_row.is_multiple_of(16) => {
                     forced += 1;
                     1 - p
                 }

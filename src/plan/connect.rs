@@ -157,7 +157,7 @@ const REFUSALS_BEFORE_A_TURN: u32 = 16;
 /// [`REFUSALS_BEFORE_A_TURN`] refusals in a row, else the smaller, and the other one while
 /// they are as large.
 fn next_tree(trees: &[NearestIndex; 2], active: usize, refused_in_a_row: u32) -> usize {
-    if refused_in_a_row > 0 && refused_in_a_row % REFUSALS_BEFORE_A_TURN == 0 {
+    if refused_in_a_row > 0 && refused_in_a_row.is_multiple_of(REFUSALS_BEFORE_A_TURN) {
         return 1 - active;
     }
     match trees[0].len().cmp(&trees[1].len()) {
