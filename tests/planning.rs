@@ -596,7 +596,7 @@ fn rrt_connect_extends_the_smaller_tree() {
         let log = &result.log;
         let mut sizes = [1usize, 1];
         let mut previous: Option<u8> = None;
-        let (mut from_start, mut refused_in_a_row, mut forced) = (0, 0, 0);
+        let (mut from_start, mut refused_in_a_row, mut forced) = (0, 0u32, 0);
         for (k, event) in log.events.iter().enumerate() {
             let expected = match (previous, sizes[0].cmp(&sizes[1])) {
                 (Some(p), _) if refused_in_a_row > 0 && refused_in_a_row.is_multiple_of(16) => {
