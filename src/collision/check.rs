@@ -56,7 +56,8 @@ impl CheckReport {
 impl CollisionWorld {
     /// The first contact of [`Self::check`]'s violations, measured only where the pruned
     /// [`Self::is_free`] finds one: the exact report measures every pair to the end, which
-    /// with the self pairs was a third of a short search's time for its two endpoints.
+    /// with the self pairs was up to two thirds of a short search's time for its two
+    /// endpoints.
     pub fn first_violation(&self, q: &[f64]) -> Option<Contact> {
         if self.is_free(q, &mut Scratch::default()) {
             return None;

@@ -79,8 +79,9 @@ pub struct CollisionWorld {
     active: Vec<(usize, Obstacle)>,
     /// Per cylinder that no joint moves (all its motion radii 0: those on the base, and a
     /// housing on the first joint's own axis, whose pose FK gives bit for bit the same at
-    /// every configuration; see `self_pairs::turns_about_axis_of`), its nearest active obstacle, found once (`Some(None)` without
-    /// obstacles); `None` for the cylinders that move.
+    /// every configuration; see `self_pairs::turns_about_axis_of`), its nearest active
+    /// obstacle, found once (`Some(None)` without obstacles); `None` for the cylinders that
+    /// move.
     fixed_nearest: Vec<Option<Option<PairDistance>>>,
     clearance: f64,
     /// `motion_radius[k][j]`: bound on how far any point of cylinder k can be from joint j's
@@ -162,16 +163,20 @@ impl CollisionWorld {
                 .pose_cylinders(&vec![0.0; self.robot.dof()], &mut Scratch::default())
                 .to_vec();
             for pair in self_pairs::checked_pairs(&self, &self.allowed) {
-                let [a, b] = pair.cylinders;
                 self.checked.push(pair.cylinders);
-                let distance = cylinder_cylinder_distance(&at_zero[a], &at_zero[b]);
-                if pair.is_still() && distance >= self.clearance {
-                    self.still_pairs.push(SelfDistance {
-                        cylinders: pair.cylinders,
-                        distance,
-                    });
-                } else {
-                    self.pairs.push(pair);
+                // A still pair's distance at q = 0 is its distance everywhere.
+                let still = pair.is_still().then(|| {
+                    let [a, b] = pair.cylinders;
+                    cylinder_cylinder_distance(&at_zero[a], &at_zero[b])
+                });
+                match still {
+                    Some(distance) if distance >= self.clearance => {
+                        self.still_pairs.push(SelfDistance {
+                            cylinders: pair.cylinders,
+                            distance,
+                        })
+                    }
+                    _ => self.pairs.push(pair),
                 }
             }
         }
