@@ -7,6 +7,7 @@ use armviz::collision::distance::{
     CYLINDER_DISTANCE_TOLERANCE, capsule_lower_bound, cylinder_ball_closest,
     cylinder_ball_distance, cylinder_cylinder_bounds, cylinder_cylinder_closest,
     cylinder_cylinder_distance, cylinder_floor_height, cylinders_at_least,
+    inscribed_capsule_distance,
 };
 use armviz::collision::{Ball, CollisionWorld, PosedCylinder, balls};
 use armviz::scene::builtin_robot;
@@ -190,6 +191,12 @@ fn check_pair(a: &PosedCylinder, b: &PosedCylinder, expected: f64, tolerance: f6
     }
     // Mantle to mantle the capsules' distance is the cylinders': equal up to the bracket.
     assert!(capsule_lower_bound(a, b) <= d + CYLINDER_DISTANCE_TOLERANCE + 1e-15);
+    // The capsules inside the cylinders are never nearer than the cylinders.
+    let inscribed = inscribed_capsule_distance(a, b);
+    assert!(
+        d <= inscribed.max(0.0) + 1e-15,
+        "{a:?} {b:?}: {d} above the inscribed capsules' {inscribed}"
+    );
     let (lower, upper) = cylinder_cylinder_bounds(a, b, f64::INFINITY, f64::NEG_INFINITY);
     assert!(
         lower <= upper + 1e-15 && upper - lower <= CYLINDER_DISTANCE_TOLERANCE,
@@ -257,6 +264,29 @@ fn cylinder_pairs_with_known_distances() {
         0.0,
         0.0,
     );
+}
+
+/// The capsules inside two cylinders: side by side they are as near as the cylinders;
+/// rim to rim, and for a cylinder shorter than its diameter, farther; overlapping where the
+/// cylinders overlap deeply.
+#[test]
+fn inscribed_capsules_bound_the_distance_from_above() {
+    let unit = between([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1);
+    let side = between([0.35, 0.0, 0.2], [0.35, 0.0, 0.8], 0.05);
+    assert!((inscribed_capsule_distance(&unit, &side) - 0.2).abs() < 1e-15);
+    // Rim to rim the inner caps end 0.1 and 0.05 short of the rims, on the axes.
+    let rim = between([0.5, 0.0, 1.2], [0.5, 0.0, 2.0], 0.1);
+    let caps = (0.5f64 * 0.5 + 0.4 * 0.4).sqrt() - 0.2;
+    assert!((inscribed_capsule_distance(&unit, &rim) - caps).abs() < 1e-15);
+    assert!(caps > cylinder_cylinder_distance(&unit, &rim) + 0.05);
+    // A disc 0.1 thick keeps a capsule of radius 0.045 about its centre, 0.3 above the unit
+    // cylinder's face and 0.55 to its side.
+    let disc = between([0.55, 0.0, 1.3], [0.55, 0.0, 1.4], 0.5);
+    let expected = (0.55f64 * 0.55 + 0.445 * 0.445).sqrt() - 0.145;
+    assert!((inscribed_capsule_distance(&unit, &disc) - expected).abs() < 1e-12);
+    assert!((cylinder_cylinder_distance(&unit, &disc) - 0.3).abs() < 1e-9);
+    let nested = between([0.0, 0.0, 0.4], [0.0, 0.0, 0.6], 0.02);
+    assert!(inscribed_capsule_distance(&unit, &nested) < 0.0);
 }
 
 fn parry_cylinder_distance(a: &PosedCylinder, b: &PosedCylinder) -> f64 {

@@ -16,7 +16,7 @@ use nalgebra::{Point3, Vector3};
 use super::contact::{Contact, SelfDistance};
 use super::distance::{cylinder_cylinder_bounds, cylinder_cylinder_distance};
 use super::shapes::{Obstacle, PosedCylinder};
-use super::world::CollisionWorld;
+use super::world::{CollisionWorld, CylinderSlot};
 use crate::robot::lanes::{self, F4, LANES, LanePose, V4};
 
 /// A robot cylinder in each lane: the first disc's centre, the unit axis and the bounding
@@ -208,9 +208,20 @@ impl CollisionWorld {
                 - F4::splat(slot_a.radius + slot_b.radius);
             // Read only in the lanes that are not far.
             let mut margin = capsule - clearance;
-            for lane in 0..LANES {
-                // A lane that already collides has its contact.
-                if far[lane] || collides[lane] || capsule.0[lane] >= self.clearance() {
+            // A lane that already collides has its contact.
+            let open = [0, 1, 2, 3]
+                .map(|lane| !(far[lane] || collides[lane] || capsule.0[lane] >= self.clearance()));
+            // Where the capsules inside the cylinders come within the clearance, so do the
+            // cylinders: no bracket needed.
+            let inscribed = if open.contains(&true) {
+                inscribed_capsule_distance(ca, slot_a, cb, slot_b).max(F4::splat(0.0))
+            } else {
+                F4::splat(f64::INFINITY)
+            };
+            for lane in (0..LANES).filter(|&lane| open[lane]) {
+                if inscribed.0[lane] < self.clearance() {
+                    collides[lane] = true;
+                    first_pair[lane] = Some(index);
                     continue;
                 }
                 let (pa, pb) = (
@@ -341,6 +352,26 @@ fn segment_distance(a: &LaneCylinder, length_a: f64, b: &LaneCylinder, length_b:
     let t = F4::select(below, zero, F4::select(above, F4::splat(1.0), t));
     let gap = lanes::sub(lanes::add(r, lanes::scale(d1, s)), lanes::scale(d2, t));
     lanes::dot(gap, gap).sqrt()
+}
+
+/// `inscribed_capsule_distance` in lanes: the capsules inside the two cylinders.
+#[inline(always)]
+fn inscribed_capsule_distance(
+    a: &LaneCylinder,
+    slot_a: &CylinderSlot,
+    b: &LaneCylinder,
+    slot_b: &CylinderSlot,
+) -> F4 {
+    let inner = |c: &LaneCylinder, slot: &CylinderSlot| {
+        let inset = slot.radius.min(0.45 * slot.length);
+        let cylinder = LaneCylinder {
+            base: lanes::add(c.base, lanes::scale(c.axis, F4::splat(inset))),
+            ..*c
+        };
+        (cylinder, slot.length - 2.0 * inset, inset)
+    };
+    let ((ia, length_a, inset_a), (ib, length_b, inset_b)) = (inner(a, slot_a), inner(b, slot_b));
+    segment_distance(&ia, length_a, &ib, length_b) - F4::splat(inset_a + inset_b)
 }
 
 /// Lane `lane` of a lane cylinder as a posed cylinder, for the one-lane GJK bracket.

@@ -452,6 +452,28 @@ pub fn capsule_lower_bound(a: &PosedCylinder, b: &PosedCylinder) -> f64 {
     segment_distance(a, b) - a.radius - b.radius
 }
 
+/// An upper bound on the cylinders' distance: the distance of two capsules inside them (may
+/// be negative, where those overlap and so do the cylinders). Where it is below a threshold
+/// the cylinders are closer than it, and no GJK bracket need say so.
+#[inline]
+pub fn inscribed_capsule_distance(a: &PosedCylinder, b: &PosedCylinder) -> f64 {
+    capsule_lower_bound(&inscribed_capsule(a), &inscribed_capsule(b))
+}
+
+/// The capsule inside `c` along its axis: radius ρ = min(r, 0.45 L), its segment the axis
+/// less ρ at each end, so its caps end at the discs. At most 0.45 L keeps the segment
+/// longer than a point, which [`segment_distance`] needs.
+#[inline]
+fn inscribed_capsule(c: &PosedCylinder) -> PosedCylinder {
+    let inset = c.radius.min(0.45 * c.length);
+    PosedCylinder {
+        base: c.base + c.axis * inset,
+        axis: c.axis,
+        length: c.length - 2.0 * inset,
+        radius: inset,
+    }
+}
+
 /// Distance between the two axis segments (Ericson 5.1.9).
 fn segment_distance(a: &PosedCylinder, b: &PosedCylinder) -> f64 {
     let d1 = a.axis * a.length;

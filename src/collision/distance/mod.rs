@@ -9,6 +9,7 @@ pub use cylinder_ball::{cylinder_ball_closest, cylinder_ball_distance};
 pub use cylinder_cylinder::{
     CYLINDER_DISTANCE_TOLERANCE, capsule_lower_bound, cylinder_cylinder_bounds,
     cylinder_cylinder_closest, cylinder_cylinder_distance, cylinders_at_least,
+    inscribed_capsule_distance,
 };
 pub use cylinder_plane::cylinder_floor_height;
 
