@@ -96,20 +96,16 @@ pub struct EventLog {
     /// Which tree each node belongs to.
     pub node_tree: Vec<u8>,
     pub rewires: Vec<Rewire>,
-    /// The blocked extensions' iterations, in order.
-    pub blocked_iterations: Vec<u32>,
-    /// Their targets, `dof` values each: one flat list, as a vector apiece was an allocation
-    /// per blocked extension (3 % of a search whose tree is caged).
-    pub blocked_targets: Vec<f32>,
-    /// Their hits (see [`BlockedExtension::hit`]).
-    pub blocked_hits: Vec<f32>,
+    /// The blocked extensions, by iteration.
+    pub blocked: Vec<BlockedExtension>,
 }
 
 /// An extension that hit something, from the iteration's `near` node toward `target`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BlockedExtension<'a> {
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockedExtension {
+    pub iteration: u32,
     /// The configuration it tried to reach.
-    pub target: &'a [f32],
+    pub target: Vec<f32>,
     /// Edge parameter of the colliding configuration the proof found: near + hit (target − near),
     /// to f32 precision (enough to draw it).
     pub hit: f32,
@@ -148,15 +144,12 @@ impl EventLog {
     }
 
     /// The extension of `iteration` if it was blocked.
-    pub fn blocked(&self, iteration: usize) -> Option<BlockedExtension<'_>> {
-        let at = self
-            .blocked_iterations
-            .binary_search(&(iteration as u32))
-            .ok()?;
-        Some(BlockedExtension {
-            target: &self.blocked_targets[at * self.dof..(at + 1) * self.dof],
-            hit: self.blocked_hits[at],
-        })
+    pub fn blocked(&self, iteration: usize) -> Option<&BlockedExtension> {
+        let key = iteration as u32;
+        self.blocked
+            .binary_search_by_key(&key, |b| b.iteration)
+            .ok()
+            .map(|at| &self.blocked[at])
     }
 
     pub(super) fn add_node(&mut self, q: &[f64], parent: u32, tree: u8) -> u32 {
@@ -201,10 +194,11 @@ impl EventLog {
             Refusal::Degenerate => (Outcome::Degenerate, None),
             Refusal::Unproven => (Outcome::Unproven, None),
             Refusal::Blocked { contact, s } => {
-                self.blocked_iterations.push(self.events.len() as u32);
-                self.blocked_targets
-                    .extend(target.iter().map(|&v| v as f32));
-                self.blocked_hits.push(s as f32);
+                self.blocked.push(BlockedExtension {
+                    iteration: self.events.len() as u32,
+                    target: target.iter().map(|&v| v as f32).collect(),
+                    hit: s as f32,
+                });
                 (Outcome::Blocked, Some(contact))
             }
         };
@@ -244,8 +238,11 @@ impl EventLog {
         let bytes = self.events.len() * size_of::<Event>()
             + self.samples.len() * size_of::<f32>()
             + self.rewires.len() * size_of::<Rewire>()
-            + self.blocked_iterations.len() * size_of::<u32>()
-            + (self.blocked_targets.len() + self.blocked_hits.len()) * size_of::<f32>();
+            + self
+                .blocked
+                .iter()
+                .map(|b| size_of::<u32>() + (1 + b.target.len()) * size_of::<f32>())
+                .sum::<usize>();
         bytes as f64 / self.events.len() as f64
     }
 
@@ -332,7 +329,10 @@ mod tests {
         );
         // Only the blocked iteration keeps its target and where it hit.
         let blocked = log.blocked(0).expect("iteration 0 was blocked");
-        assert_eq!((blocked.target, blocked.hit), (&[0.5_f32, 0.25][..], 0.75));
+        assert_eq!(
+            (blocked.target.as_slice(), blocked.hit),
+            (&[0.5_f32, 0.25][..], 0.75)
+        );
         assert_eq!(log.blocked(3), None);
         assert_eq!(log.sample(2), &[0.2_f32, 0.2]);
         assert_eq!(log.snapshot(1).parents, vec![NO_NODE, root]);

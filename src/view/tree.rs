@@ -121,7 +121,7 @@ impl TreeStep<'_> {
             Outcome::Added | Outcome::Reached => Extension::Added(event.nodes_after as usize - 1),
             Outcome::Blocked => match self.log.blocked(self.iteration) {
                 Some(blocked) => {
-                    let target = widen(blocked.target);
+                    let target = widen(&blocked.target);
                     let near = self.log.node(event.near as usize);
                     let s = f64::from(blocked.hit);
                     Extension::Blocked {
