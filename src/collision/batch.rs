@@ -14,7 +14,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::contact::{Contact, SelfDistance};
-use super::distance::{cylinder_cylinder_bounds, cylinder_cylinder_distance};
+use super::distance::{cylinder_cylinder_bounds, cylinder_cylinder_distance, inscribed_inset};
 use super::shapes::{Obstacle, PosedCylinder};
 use super::world::{CollisionWorld, CylinderSlot};
 use crate::robot::lanes::{self, F4, LANES, LanePose, V4};
@@ -363,7 +363,7 @@ fn inscribed_capsule_distance(
     slot_b: &CylinderSlot,
 ) -> F4 {
     let inner = |c: &LaneCylinder, slot: &CylinderSlot| {
-        let inset = slot.radius.min(0.45 * slot.length);
+        let inset = inscribed_inset(slot.radius, slot.length);
         let cylinder = LaneCylinder {
             base: lanes::add(c.base, lanes::scale(c.axis, F4::splat(inset))),
             ..*c

@@ -460,12 +460,18 @@ pub fn inscribed_capsule_distance(a: &PosedCylinder, b: &PosedCylinder) -> f64 {
     capsule_lower_bound(&inscribed_capsule(a), &inscribed_capsule(b))
 }
 
-/// The capsule inside `c` along its axis: radius ρ = min(r, 0.45 L), its segment the axis
-/// less ρ at each end, so its caps end at the discs. At most 0.45 L keeps the segment
-/// longer than a point, which [`segment_distance`] needs.
+/// The radius ρ = min(r, 0.45 L) of the capsule inside a cylinder of radius r and length L,
+/// its segment the axis less ρ at each end, so its caps end at the discs. At most 0.45 L
+/// keeps the segment longer than a point, which [`segment_distance`] needs.
+#[inline]
+pub(in crate::collision) fn inscribed_inset(radius: f64, length: f64) -> f64 {
+    radius.min(0.45 * length)
+}
+
+/// The capsule inside `c` along its axis (see [`inscribed_inset`]).
 #[inline]
 fn inscribed_capsule(c: &PosedCylinder) -> PosedCylinder {
-    let inset = c.radius.min(0.45 * c.length);
+    let inset = inscribed_inset(c.radius, c.length);
     PosedCylinder {
         base: c.base + c.axis * inset,
         axis: c.axis,

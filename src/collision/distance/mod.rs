@@ -6,6 +6,7 @@ mod cylinder_cylinder;
 mod cylinder_plane;
 
 pub use cylinder_ball::{cylinder_ball_closest, cylinder_ball_distance};
+pub(super) use cylinder_cylinder::inscribed_inset;
 pub use cylinder_cylinder::{
     CYLINDER_DISTANCE_TOLERANCE, capsule_lower_bound, cylinder_cylinder_bounds,
     cylinder_cylinder_closest, cylinder_cylinder_distance, cylinders_at_least,
