@@ -427,3 +427,55 @@ fn bench_reports_cost_per_check_and_edge_and_checks_its_arguments() {
         out.stderr
     );
 }
+
+/// A reader that stops early (`armviz plan S | head`) closes the pipe: each command that
+/// writes to stdout then fails in one line with exit 1, where `println!` panicked.
+#[test]
+fn a_closed_stdout_is_one_line_and_exit_1_not_a_panic() {
+    let dir = scratch("closed-stdout");
+    let request = common::binary::write(
+        &dir,
+        "request.json",
+        r#"{"waypoints": [[0,0,0,0,0,0],[0.1,0,0,0,0,0]], "durations": [1], "method": "min-jerk", "dt": 0.1}"#,
+    );
+    for (args, stdin) in [
+        (&["plan", "assets/scenes/seed.toml"][..], ""),
+        (&["fk"][..], "{\"q\":[0,0,0,0,0,0]}\n"),
+        (&["traj", request.as_str()][..], ""),
+        (
+            &[
+                "cspace",
+                "assets/scenes/seed.toml",
+                "--joints",
+                "2,3",
+                "--size",
+                "4",
+                "--json",
+            ][..],
+            "",
+        ),
+    ] {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        // Closed before the child starts, so its first write fails whatever the timing.
+        drop(reader);
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_armviz"))
+            .args(args)
+            .stdin(std::process::Stdio::piped())
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("the binary runs");
+        use std::io::Write;
+        child
+            .stdin
+            .take()
+            .expect("stdin is piped")
+            .write_all(stdin.as_bytes())
+            .expect("stdin takes the line");
+        let out = child.wait_with_output().expect("the binary ends");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("armviz: stdout: "), "{args:?}: {err}");
+    }
+}

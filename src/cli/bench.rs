@@ -165,14 +165,13 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
 fn print_rows(rows: &[Row], json: bool) -> Result<(), CliError> {
     if json {
         for row in rows {
-            println!(
-                "{}",
-                serde_json::to_string(row).map_err(|e| CliError::job(e.to_string()))?
-            );
+            super::print_line(
+                &serde_json::to_string(row).map_err(|e| CliError::job(e.to_string()))?,
+            )?;
         }
         return Ok(());
     }
-    println!(
+    super::print_line(&format!(
         "{:<10} {:<12} {:>7} {:>10} {:>10} {:>8} {:>9} {:>8} {:>8} {:>10} {:>8}",
         "scene",
         "planner",
@@ -185,9 +184,9 @@ fn print_rows(rows: &[Row], json: bool) -> Result<(), CliError> {
         "short",
         "ns/check",
         "µs/edge"
-    );
+    ))?;
     for r in rows {
-        println!(
+        super::print_line(&format!(
             "{:<10} {:<12} {:>6.0}% {:>10.3} {:>10.3} {:>8.0} {:>9.0} {:>8.3} {:>8.3} {:>10.0} {:>8.2}",
             r.scene,
             r.planner,
@@ -200,7 +199,7 @@ fn print_rows(rows: &[Row], json: bool) -> Result<(), CliError> {
             r.median_shortened_length,
             r.ns_per_check,
             r.us_per_edge
-        );
+        ))?;
     }
     Ok(())
 }

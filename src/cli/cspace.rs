@@ -112,7 +112,7 @@ pub fn cspace(args: &CSpaceArgs) -> Result<(), CliError> {
             "size": slice.size,
             "free": rows,
         });
-        println!("{answer}");
+        super::print_line(&answer.to_string())?;
     }
     Ok(())
 }

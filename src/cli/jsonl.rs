@@ -64,7 +64,6 @@ pub fn process(answerer: &LineAnswerer) -> Result<(), CliError> {
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
     let mut failures = 0usize;
-    let write_error = |e: std::io::Error| CliError::job(format!("stdout: {e}"));
     for (index, line) in stdin.lock().lines().enumerate() {
         let number = index + 1;
         let line =
@@ -79,10 +78,11 @@ pub fn process(answerer: &LineAnswerer) -> Result<(), CliError> {
             eprintln!("armviz: stdin:{number}: {reason}");
             failures += 1;
         }
-        out.write_all(answer.json.as_bytes()).map_err(write_error)?;
-        out.write_all(b"\n").map_err(write_error)?;
+        out.write_all(answer.json.as_bytes())
+            .map_err(super::stdout_error)?;
+        out.write_all(b"\n").map_err(super::stdout_error)?;
     }
-    out.flush().map_err(write_error)?;
+    out.flush().map_err(super::stdout_error)?;
     if failures > 0 {
         return Err(CliError::job(format!(
             "{failures} line(s) could not be answered"

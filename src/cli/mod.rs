@@ -101,6 +101,21 @@ enum Command {
     Film(film::FilmArgs),
 }
 
+/// A failed write to stdout, such as a pipe its reader has closed (`armviz plan S | head`):
+/// one line and exit 1, as every failure, where `println!` would panic.
+fn stdout_error(e: std::io::Error) -> CliError {
+    CliError::job(format!("stdout: {e}"))
+}
+
+/// Writes `text` and a line break to stdout.
+fn print_line(text: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{text}")
+        .and_then(|()| out.flush())
+        .map_err(stdout_error)
+}
+
 /// Loads `--scene`, or the built-in seed scene.
 fn scene_or_seed(path: Option<&PathBuf>) -> Result<Scene, CliError> {
     match path {

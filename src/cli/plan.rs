@@ -58,9 +58,6 @@ pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
     match &args.out {
         Some(path) => std::fs::write(path, text + "\n")
             .map_err(|e| CliError::job(format!("{}: cannot write: {e}", path.display()))),
-        None => {
-            println!("{text}");
-            Ok(())
-        }
+        None => super::print_line(&text),
     }
 }

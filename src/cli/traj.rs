@@ -93,8 +93,7 @@ pub fn traj(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError
         message: format!("{name}: {}", e.message),
         ..e
     })?;
-    println!("{answer}");
-    Ok(())
+    super::print_line(&answer)
 }
 
 /// Answers a trajectory request (the text of a request file) on `scene`'s robot: the JSON
