@@ -1,6 +1,6 @@
 //! One spelling per value for the small enums that files and the command line name
 //! (`"modified"`, `"z"`, `"rrt-connect"`, `"min-jerk"`): `name`, `Display`, `FromStr` and serde
-//! all read it from the one list given to `spelled!`.
+//! all read it from the one list given to `spelled!`; and how a number is spelled in a message.
 
 /// `a, b or c`: the names an unknown one is told about.
 pub(crate) fn either(names: &[&str]) -> String {
@@ -8,6 +8,16 @@ pub(crate) fn either(names: &[&str]) -> String {
         [] => String::new(),
         [only] => (*only).to_string(),
         [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// A number for a message: as Display writes it, but in exponent notation where Display would
+/// spell out hundreds of digits (1e300) or leading zeros (1e-300).
+pub(crate) fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 

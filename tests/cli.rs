@@ -266,7 +266,7 @@ fn every_kind_of_bad_scene_input_is_one_line_naming_file_line_and_key() {
         &format!("{VALID_HEAD}[planner]\nstep_deg = 0.0\n"),
         None,
         4,
-        "planner.step_deg: must be > 0",
+        "planner.step_deg: must be >= 0.01, got 0",
     );
     expect_scene_error(
         "dt",

@@ -248,7 +248,7 @@ fn a_picosecond_dt_is_refused_by_plan_and_traj() {
         let run = armviz(&["traj", &path], "", SHORT);
         expect_input_error(
             &run,
-            &["request.json: dt = 0.000000000001 over 2 s gives more than 1000000 samples"],
+            &["request.json: dt = 1e-12 over 2 s gives more than 1000000 samples"],
         );
     }
 }
@@ -268,7 +268,7 @@ fn the_smallest_dt_on_a_plan_is_bounded_by_the_sample_limit() {
     expect_input_error(
         &run,
         &[
-            "trajectory.dt: dt = 0.000001 over",
+            "scene.toml: trajectory: dt = 0.000001 over",
             "more than 1000000 samples",
         ],
     );
@@ -349,4 +349,100 @@ fn the_same_scene_and_seed_give_byte_identical_plans() {
             assert_ne!(other.stdout, runs[0].stdout, "{planner}: seed 8 = seed 7");
         }
     }
+}
+
+/// Inputs that once ran for hours: a clearance of 0 (every touching pair of the arm checked at
+/// a margin of 0, so no edge could be proven free), a range of 1e-5° (one connect of millions
+/// of steps within one iteration) and a step of 1e-300° (no progress at all). Each is refused
+/// naming its line and key.
+#[test]
+fn a_zero_clearance_and_vanishing_steps_are_refused_naming_the_key() {
+    let dir = scratch("vanishing");
+    let zero_clearance = format!("name = \"limits\"\nclearance = 0.0\n\n{SCENE_TAIL}");
+    let range = seed_like("[planner]\nalgorithm = \"rrt-connect\"\nrange_deg = 1e-5\n");
+    let step = seed_like("[planner]\nalgorithm = \"rrt\"\nstep_deg = 1e-300\n");
+    for (scene, needles) in [
+        (
+            zero_clearance,
+            ["scene.toml:2: clearance", "must be > 0, got 0"],
+        ),
+        (range, ["scene.toml:5: planner.range_deg", "must be >= 0.5"]),
+        (
+            step,
+            [
+                "scene.toml:5: planner.step_deg",
+                "must be >= 0.01, got 1e-300",
+            ],
+        ),
+    ] {
+        let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+        expect_input_error(&run, &needles);
+    }
+}
+
+/// serde reads a fixed-length array from the first elements of a longer one, and the TOML
+/// reader let the rest pass: a centre of four numbers, a joint limit of three and a rotation
+/// row of four are refused with their line.
+#[test]
+fn arrays_longer_than_their_key_takes_are_refused_with_their_line() {
+    let dir = scratch("long-arrays");
+    let rotation = "[goal]\npose = { position = [0.45, 0.1, 0.6], \
+                    rotation = [[0, 0, 1, 5], [0, -1, 0], [1, 0, 0]] }\n";
+    for (scene, line, length) in [
+        (
+            seed_like("[[obstacles]]\ncenter = [0.5, 0.0, 0.5, 7]\nradius = 0.1\n"),
+            4,
+            "invalid length 4, expected an array of length 3",
+        ),
+        (
+            seed_like(
+                "[robot]\nlimits = [[-3, 3, 77], [-3, 3], [-3, 3], [-3, 3], [-3, 3], [-3, 3]]\n",
+            ),
+            4,
+            "invalid length 3, expected an array of length 2",
+        ),
+        (
+            format!("name = \"limits\"\n[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n{rotation}"),
+            5,
+            "invalid length 4, expected an array of length 3",
+        ),
+    ] {
+        let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+        expect_input_error(&run, &[&format!("scene.toml:{line}:"), length]);
+    }
+}
+
+/// A goal that is the start leaves nothing to plan: said so, naming the goal, where the
+/// trajectory's "need at least 2 waypoints" came out before.
+#[test]
+fn a_goal_that_is_the_start_is_refused_naming_the_goal() {
+    let dir = scratch("goal-is-start");
+    let scene = format!(
+        "name = \"limits\"\n{}",
+        SCENE_TAIL.replace(
+            "[0.3, -0.2, 0.2, 0.0, 0.3, 0.0]",
+            "[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]"
+        )
+    );
+    let run = armviz(&["plan", &write(&dir, "scene.toml", &scene)], "", SHORT);
+    expect_input_error(
+        &run,
+        &["scene.toml: goal:", "is the start: nothing to plan"],
+    );
+}
+
+/// Numbers that overflowed into `null` in the output: a check line's ball centred 1e160 m away
+/// (its squared distance is infinite) and a trajectory segment of 1e-300 s (its jerk is).
+#[test]
+fn numbers_that_would_overflow_the_output_are_refused() {
+    let run = armviz(
+        &["check"],
+        "{\"q\":[0,0,0,0,0,0],\"obstacles\":[{\"center\":[1e160,0,0.5],\"radius\":1}]}\n",
+        SHORT,
+    );
+    expect_input_error(&run, &["stdin:1: obstacles[0].center", "within ±10000 m"]);
+    let dir = scratch("overflow");
+    let request = "{\"waypoints\":[[0,0],[1,1]],\"durations\":[1e-300],\"dt\":0.01}";
+    let run = armviz(&["traj", &write(&dir, "request.json", request)], "", SHORT);
+    expect_input_error(&run, &["durations[0] = 1e-300 must be >= 1e-6 s"]);
 }

@@ -208,6 +208,29 @@ fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
             r#"{"waypoints": [[0],[1]], "durations": [1], "dt": 0.1, "method": "spline"}"#,
             "unknown method `spline`",
         ),
+        // Keys for another kind of move, once ignored without a word.
+        (
+            r#"{"waypoints": [[0],[1]], "durations": [1], "dt": 0.1, "linear_speed": -5}"#,
+            "`linear_speed` applies to `poses` only",
+        ),
+        (
+            r#"{"poses": [{"position": [0.4, 0.1, 0.5], "rotation": [[1,0,0],[0,1,0],[0,0,1]]},
+                         {"position": [0.4, 0.2, 0.5], "rotation": [[1,0,0],[0,1,0],[0,0,1]]}],
+                "dt": 0.1, "method": "foo"}"#,
+            "`method` applies to `waypoints` only",
+        ),
+        (
+            r#"{"poses": [{"position": [0.4, 0.1, 0.5], "rotation": [[1,0,0],[0,1,0],[0,0,1]]},
+                         {"position": [0.4, 0.2, 0.5], "rotation": [[1,0,0],[0,1,0],[0,0,1]]}],
+                "durations": [1], "dt": 0.1, "angular_speed": 2}"#,
+            "`angular_speed` applies to a move between two poses without `durations` only",
+        ),
+        // One [lo, hi] per joint, counted as such.
+        (
+            r#"{"waypoints": [[0,0],[1,1]], "durations": [1], "dt": 0.1, "method": "min-snap",
+                "position_limits": [[-5, 5]]}"#,
+            "position limits has 1 values, expected 2",
+        ),
     ]);
     let (code, _, err) = traj_command(
         r#"{"waypoints": [[0],[3]], "durations": [1], "method": "min-snap", "v_max": 0.5, "dt": 0.1}"#,

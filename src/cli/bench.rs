@@ -75,7 +75,7 @@ pub struct BenchArgs {
     /// Queries (seeds 1..=N) per scene and planner.
     #[arg(long, default_value_t = 20)]
     queries: usize,
-    /// Queries run at once, each on its own thread.
+    /// Queries run at once, each on its own thread (no more threads than queries).
     #[arg(long, default_value_t = 1)]
     threads: usize,
     /// Plan with the seed's balls-only model (no floor, no self-collision), whatever the
@@ -128,10 +128,12 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
     if args.threads == 0 {
         return Err(CliError::input("--threads must be at least 1"));
     }
+    // A thread beyond the queries would only be started and stopped.
+    let threads = args.threads.min(queries);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads)
+        .num_threads(threads)
         .build()
-        .map_err(|e| CliError::job(format!("cannot start {} threads: {e}", args.threads)))?;
+        .map_err(|e| CliError::job(format!("cannot start {threads} threads: {e}")))?;
     let mut runs = Vec::new();
     for scene in &loaded {
         let goal = scene

@@ -4,7 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use super::line::{LineAnswer, joint_vector};
 use crate::collision::{Ball, CollisionWorld, PairDistance};
-use crate::scene::Scene;
+use crate::names::shown;
+use crate::scene::{MAX_LENGTH, Scene};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -68,8 +69,12 @@ pub(super) fn check(
 ) -> Result<LineAnswer, String> {
     joint_vector(&req.q, scene.robot.dof(), "q")?;
     let clearance = match req.clearance {
-        Some(c) if !c.is_finite() || c < 0.0 => {
-            return Err(format!("clearance = {c} must be a finite number >= 0"));
+        Some(c) if !c.is_finite() || !(0.0..=MAX_LENGTH).contains(&c) => {
+            return Err(format!(
+                "clearance = {} must be in [0, {}] m",
+                shown(c),
+                shown(MAX_LENGTH)
+            ));
         }
         Some(c) => c,
         None => scene.clearance,
@@ -88,11 +93,22 @@ pub(super) fn check(
         Some(balls) => {
             let mut list = Vec::with_capacity(balls.len());
             for (i, b) in balls.iter().enumerate() {
-                if b.center.iter().any(|v| !v.is_finite()) {
-                    return Err(format!("obstacles[{i}].center is not finite"));
+                // A scene file's limit on coordinates (past 1e154 the squared distances
+                // overflow); a ball of any size is valid here, one that swallows the arm.
+                if b.center
+                    .iter()
+                    .any(|v| !v.is_finite() || v.abs() > MAX_LENGTH)
+                {
+                    return Err(format!(
+                        "obstacles[{i}].center must be finite numbers within ±{} m",
+                        shown(MAX_LENGTH)
+                    ));
                 }
                 if !b.radius.is_finite() || b.radius <= 0.0 {
-                    return Err(format!("obstacles[{i}].radius = {} must be > 0", b.radius));
+                    return Err(format!(
+                        "obstacles[{i}].radius = {} must be > 0",
+                        shown(b.radius)
+                    ));
                 }
                 list.push(Ball {
                     center: b.center,

@@ -2,6 +2,9 @@
 
 use serde::Serialize;
 
+use crate::names::shown;
+use crate::scene::MAX_ANGLE;
+
 /// What one input line produced.
 #[derive(Debug)]
 pub struct LineAnswer {
@@ -37,6 +40,14 @@ pub fn joint_vector(q: &[f64], dof: usize, key: &str) -> Result<(), String> {
     }
     if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         return Err(format!("{key}[{j}] = {v} is not a finite number"));
+    }
+    // A scene file's limit: past it a joint's sine and cosine lose their digits.
+    if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| v.abs() > MAX_ANGLE) {
+        return Err(format!(
+            "{key}[{j}] = {} is out of range (|x| <= {})",
+            shown(*v),
+            shown(MAX_ANGLE)
+        ));
     }
     Ok(())
 }

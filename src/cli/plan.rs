@@ -54,7 +54,7 @@ pub fn plan(args: &PlanArgs) -> Result<(), CliError> {
     let scene = load_with_overrides(args)?;
     let planned = planned(&scene, &args.scene)?;
     let text = plan_json(&scene, &planned, args.timings)
-        .map_err(|e| CliError::input(format!("{}: trajectory.dt: {e}", scene.name)))?;
+        .map_err(|e| CliError::input(format!("{}: trajectory: {e}", args.scene.display())))?;
     match &args.out {
         Some(path) => std::fs::write(path, text + "\n")
             .map_err(|e| CliError::job(format!("{}: cannot write: {e}", path.display()))),

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::CliError;
-use crate::render::{Headless, OrbitCamera};
+use crate::render::{Headless, OrbitCamera, RenderError};
 use crate::scene::Scene;
 use crate::view::{Moment, Timeline, Traces, build_frame, default_camera};
 
@@ -112,7 +112,11 @@ pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     let mut headless = Headless::new().map_err(|e| CliError::job(format!("snapshot: {e}")))?;
     let image = headless
         .render_png(&frame, width, height)
-        .map_err(|e| CliError::input(format!("snapshot: {e}")))?;
+        .map_err(|e| match e {
+            // A size past the device's is bad input; a GPU that fails at a size it allows is not.
+            RenderError::InvalidSize { .. } => CliError::input(format!("snapshot: {e}")),
+            _ => CliError::job(format!("snapshot: {e}")),
+        })?;
     image
         .save(&args.out)
         .map_err(|e| CliError::job(format!("{}: cannot write: {e}", args.out.display())))?;

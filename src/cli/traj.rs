@@ -162,6 +162,13 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
             Err(bad("give exactly one of `waypoints` or `poses`".into()))
         }
         (Some(waypoints), None) => {
+            refuse_given(
+                &[
+                    ("linear_speed", request.linear_speed.is_some()),
+                    ("angular_speed", request.angular_speed.is_some()),
+                ],
+                "`poses`",
+            )?;
             let limits = Limits {
                 v_max,
                 a_max,
@@ -169,7 +176,36 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
             };
             joint_space(&request, waypoints, &limits, budget)
         }
-        (None, Some(poses)) => cartesian(&request, poses, scene, budget),
+        (None, Some(poses)) => {
+            refuse_given(
+                &[
+                    ("method", request.method.is_some()),
+                    ("start_velocity", request.start_velocity.is_some()),
+                    ("end_velocity", request.end_velocity.is_some()),
+                    ("start_acceleration", request.start_acceleration.is_some()),
+                    ("end_acceleration", request.end_acceleration.is_some()),
+                    ("start_jerk", request.start_jerk.is_some()),
+                    ("end_jerk", request.end_jerk.is_some()),
+                    ("v_max", request.v_max.is_some()),
+                    ("a_max", request.a_max.is_some()),
+                    ("j_max", request.j_max.is_some()),
+                    ("position_limits", request.position_limits.is_some()),
+                ],
+                "`waypoints`",
+            )?;
+            cartesian(&request, poses, scene, budget)
+        }
+    }
+}
+
+/// Refuses the first key of `keys` (name, given) that the request gives: one that does not
+/// apply to its kind of move would otherwise be ignored without a word.
+fn refuse_given(keys: &[(&str, bool)], applies_to: &str) -> Result<(), CliError> {
+    match keys.iter().find(|(_, given)| *given) {
+        Some((key, _)) => Err(CliError::input(format!(
+            "`{key}` applies to {applies_to} only"
+        ))),
+        None => Ok(()),
     }
 }
 
@@ -384,7 +420,17 @@ fn cartesian(
         solve_near: ik,
         accept_step: accept,
     };
-    let samples = if isometries.len() == 2 && request.durations.is_none() {
+    let move_l_only = isometries.len() == 2 && request.durations.is_none();
+    if !move_l_only {
+        refuse_given(
+            &[
+                ("linear_speed", request.linear_speed.is_some()),
+                ("angular_speed", request.angular_speed.is_some()),
+            ],
+            "a move between two poses without `durations`",
+        )?;
+    }
+    let samples = if move_l_only {
         let options = MoveLOptions {
             linear_speed: positive("linear_speed", request.linear_speed)
                 .map_err(bad)?

@@ -106,7 +106,10 @@ impl Headless {
             pollster::block_on(out_of_memory.pop()),
         ];
         if let Some(error) = errors.into_iter().flatten().next() {
-            return Err(RenderError::Gpu(error.to_string()));
+            // wgpu's report runs over lines ("Caused by: …"); a message is one.
+            let report = error.to_string();
+            let words: Vec<&str> = report.split_whitespace().collect();
+            return Err(RenderError::Gpu(words.join(" ")));
         }
         image
     }

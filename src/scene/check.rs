@@ -3,6 +3,8 @@
 //! file and line). Each kind of number has its own range: a length, an angle, a gain or rate,
 //! a duration.
 
+pub(super) use crate::names::shown;
+
 use super::error::{BaseField, CylinderField, FieldError, LinkField, ObstacleField, RobotField};
 use crate::collision::Ball;
 use crate::robot::{Link, LinkCylinder, Pose, Robot};
@@ -23,6 +25,12 @@ pub const MAX_RATE: f64 = 1.0e4;
 pub const MAX_DURATION: f64 = 86_400.0;
 /// Smallest control period accepted, seconds.
 pub const MIN_DT: f64 = 1e-6;
+/// Smallest RRT step accepted, degrees: each iteration is one step, and below an ulp of the
+/// joint angles a step makes no progress at all.
+pub const MIN_STEP_DEG: f64 = 0.01;
+/// Smallest RRT-Connect range accepted, degrees: a connect runs step after step within one
+/// iteration, so the range bounds how long an iteration can take (3 rad in 344 steps).
+pub const MIN_RANGE_DEG: f64 = 0.5;
 
 /// `v`, when it is a finite number.
 pub(super) fn finite(v: f64) -> Result<f64, String> {
@@ -49,6 +57,14 @@ pub(super) fn within(v: f64, max: f64) -> Result<f64, String> {
 pub(super) fn positive(v: f64, max: f64) -> Result<f64, String> {
     if within(v, max)? <= 0.0 {
         return Err(format!("must be > 0, got {}", shown(v)));
+    }
+    Ok(v)
+}
+
+/// `v`, when it is within ±`max` and at least `min` (> 0).
+pub(super) fn at_least(v: f64, min: f64, max: f64) -> Result<f64, String> {
+    if within(v, max)? < min {
+        return Err(format!("must be >= {}, got {}", shown(min), shown(v)));
     }
     Ok(v)
 }
@@ -192,16 +208,6 @@ pub(super) fn check_obstacle(ball: &Ball) -> Result<(), FieldError<ObstacleField
     positive(ball.radius, MAX_LENGTH)
         .map_err(|message| FieldError::new(ObstacleField::Radius, message))?;
     Ok(())
-}
-
-/// A number for a message: as Display writes it, but in exponent notation where Display would
-/// spell out hundreds of digits (1e300) or leading zeros (1e-300).
-pub(super) fn shown(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
 }
 
 #[cfg(test)]

@@ -7,11 +7,41 @@
 
 use std::ops::Range;
 
-use serde::{Deserialize, Serialize};
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use toml::Spanned;
 
 use super::JointLimit;
 use crate::robot::{Axis, Convention};
+
+/// A TOML array of exactly `N` elements. serde reads a Rust array by taking its first `N`
+/// elements, and the TOML reader does not refuse the rest: `center = [1, 2, 3, "junk"]` was
+/// read as [1, 2, 3].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exact<T, const N: usize>(pub [T; N]);
+
+impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let items = Vec::<T>::deserialize(deserializer)?;
+        let len = items.len();
+        <[T; N]>::try_from(items).map(Exact).map_err(|_| {
+            let expected = format!("an array of length {N}");
+            D::Error::invalid_length(len, &expected.as_str())
+        })
+    }
+}
+
+impl<T: Serialize, const N: usize> Serialize for Exact<T, N> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.0.serialize(serializer)
+    }
+}
+
+impl<T: Default + Copy, const N: usize> Default for Exact<T, N> {
+    fn default() -> Self {
+        Self([T::default(); N])
+    }
+}
 
 /// A value read from no file, for the writer: spans only place read errors.
 pub fn unspanned<T>(value: T) -> Spanned<T> {
@@ -47,11 +77,11 @@ pub struct WorldFile {
 #[serde(deny_unknown_fields)]
 pub struct RobotSection {
     pub file: Option<Spanned<String>>,
-    pub limits: Option<Spanned<Vec<Spanned<[f64; 2]>>>>,
+    pub limits: Option<Spanned<Vec<Spanned<Exact<f64, 2>>>>>,
     pub name: Option<String>,
     pub convention: Option<Convention>,
     pub base: Option<Spanned<BaseFile>>,
-    pub allowed_pairs: Option<Spanned<Vec<[i64; 2]>>>,
+    pub allowed_pairs: Option<Spanned<Vec<Exact<i64, 2>>>>,
     pub links: Option<Vec<Spanned<LinkFile>>>,
     pub cylinders: Option<Vec<Spanned<CylinderFile>>>,
 }
@@ -88,7 +118,7 @@ pub struct RobotFile {
     pub name: Option<String>,
     pub convention: Option<Convention>,
     pub base: Option<Spanned<BaseFile>>,
-    pub allowed_pairs: Option<Spanned<Vec<[i64; 2]>>>,
+    pub allowed_pairs: Option<Spanned<Vec<Exact<i64, 2>>>>,
     pub links: Vec<Spanned<LinkFile>>,
     #[serde(default)]
     pub cylinders: Vec<Spanned<CylinderFile>>,
@@ -113,7 +143,7 @@ pub struct RobotKeys<'a> {
     pub name: Option<&'a str>,
     pub convention: Option<Convention>,
     pub base: Option<&'a Spanned<BaseFile>>,
-    pub allowed_pairs: Option<&'a Spanned<Vec<[i64; 2]>>>,
+    pub allowed_pairs: Option<&'a Spanned<Vec<Exact<i64, 2>>>>,
     pub links: &'a [Spanned<LinkFile>],
     pub cylinders: &'a [Spanned<CylinderFile>],
     /// Where the keys start: the `[robot]` section (a robot file is placed by its name).
@@ -124,9 +154,9 @@ pub struct RobotKeys<'a> {
 #[serde(deny_unknown_fields)]
 pub struct BaseFile {
     #[serde(default)]
-    pub translation: [f64; 3],
+    pub translation: Exact<f64, 3>,
     #[serde(default)]
-    pub rpy: [f64; 3],
+    pub rpy: Exact<f64, 3>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -136,7 +166,7 @@ pub struct LinkFile {
     pub a: Spanned<f64>,
     pub d: Spanned<f64>,
     pub offset: Option<Spanned<f64>>,
-    pub limits: Option<Spanned<[f64; 2]>>,
+    pub limits: Option<Spanned<Exact<f64, 2>>>,
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -152,7 +182,7 @@ pub struct CylinderFile {
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleFile {
-    pub center: Spanned<[f64; 3]>,
+    pub center: Spanned<Exact<f64, 3>>,
     pub radius: Spanned<f64>,
 }
 
@@ -174,8 +204,8 @@ pub struct GoalFile {
 #[derive(Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseFile {
-    pub position: [f64; 3],
-    pub rotation: [[f64; 3]; 3],
+    pub position: Exact<f64, 3>,
+    pub rotation: Exact<Exact<f64, 3>, 3>,
 }
 
 #[derive(Debug, Deserialize, Serialize)]

@@ -15,7 +15,8 @@ use std::path::{Component, Path, PathBuf};
 
 pub use assets::{BUILTIN_SCENES, builtin_robot, builtin_scene, builtin_scene_text};
 pub use check::{
-    MAX_ANGLE, MAX_DURATION, MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, check_robot,
+    MAX_ANGLE, MAX_DURATION, MAX_JOINTS, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT,
+    MIN_RANGE_DEG, MIN_STEP_DEG, check_robot,
 };
 pub use error::{
     BaseField, CylinderField, Field, FieldError, LinkField, ObstacleField, PlannerField,

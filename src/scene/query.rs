@@ -18,6 +18,8 @@ pub const SMOOTHING_ROUNDS: usize = 16;
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlanFailure {
     NoGoal,
+    /// The goal configuration is the start: there is no motion to plan or smooth.
+    GoalIsStart,
     Goal(String),
     Search(Failure),
     Trajectory(TrajError),
@@ -119,6 +121,9 @@ impl Scene {
         let goal = self
             .goal_configuration()
             .map_err(PlanError::without_search)?;
+        if goal == self.start {
+            return Err(PlanError::without_search(PlanFailure::GoalIsStart));
+        }
         let world = self.collision_world();
         let Searched {
             result, shortened, ..
@@ -210,16 +215,20 @@ impl PlanFailure {
     pub fn describe(&self, scene: &Scene) -> String {
         match self {
             PlanFailure::NoGoal => format!("scene `{}` has no [goal]", scene.name),
+            PlanFailure::GoalIsStart => {
+                "goal: the goal configuration is the start: nothing to plan".to_string()
+            }
             PlanFailure::Goal(text) => text.clone(),
             PlanFailure::Search(f) => f.describe(Some(&scene.collision_world())),
             PlanFailure::Trajectory(e) => format!("trajectory: {e}"),
         }
     }
 
-    /// Exit status: a missing goal is bad input, the rest are jobs that cannot be done.
+    /// Exit status: a missing goal, or one that is the start, is bad input; the rest are jobs
+    /// that cannot be done.
     pub fn exit_code(&self) -> u8 {
         match self {
-            PlanFailure::NoGoal => 2,
+            PlanFailure::NoGoal | PlanFailure::GoalIsStart => 2,
             _ => 1,
         }
     }

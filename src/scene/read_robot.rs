@@ -8,7 +8,7 @@ use toml::Spanned;
 
 use super::check::{MAX_JOINTS, check_limits, check_robot, check_rpy, frame_index};
 use super::error::{CylinderField, Field, FieldError, LinkField, RobotField, SceneError};
-use super::file::{RobotFile, RobotKeys, RobotSection};
+use super::file::{Exact, RobotFile, RobotKeys, RobotSection};
 use super::validate::Source;
 use crate::robot::{Link, LinkCylinder, Pose, Robot, pose_from_rpy};
 
@@ -55,8 +55,8 @@ impl RobotKeys<'_> {
         let base = match self.base {
             Some(base) => {
                 let b = base.get_ref();
-                let rpy = check_rpy(b.rpy).map_err(|e| e.within(RobotField::Base))?;
-                pose_from_rpy(b.translation, rpy)
+                let rpy = check_rpy(b.rpy.0).map_err(|e| e.within(RobotField::Base))?;
+                pose_from_rpy(b.translation.0, rpy)
             }
             None => Pose::identity(),
         };
@@ -70,7 +70,7 @@ impl RobotKeys<'_> {
                     a: *l.a.get_ref(),
                     d: *l.d.get_ref(),
                     offset: l.offset.as_ref().map_or(0.0, |o| *o.get_ref()),
-                    limits: l.limits.as_ref().map_or(DEFAULT_LIMITS, |l| *l.get_ref()),
+                    limits: l.limits.as_ref().map_or(DEFAULT_LIMITS, |l| l.get_ref().0),
                 }
             })
             .collect();
@@ -107,7 +107,7 @@ impl RobotKeys<'_> {
                     .iter()
                     .enumerate()
                     .map(
-                        |(i, &[a, b])| match (usize::try_from(a), usize::try_from(b)) {
+                        |(i, &Exact([a, b]))| match (usize::try_from(a), usize::try_from(b)) {
                             (Ok(a), Ok(b)) => Ok([a, b]),
                             _ => Err(FieldError::new(
                                 RobotField::AllowedPair(i),
@@ -195,9 +195,9 @@ pub(super) fn robot_from_section(
             .zip(robot.links.iter_mut())
             .enumerate()
         {
-            check_limits(*lim.get_ref())
+            check_limits(lim.get_ref().0)
                 .map_err(|e| src.at(lim, Field::RobotLimit(i), e.message))?;
-            link.limits = *lim.get_ref();
+            link.limits = lim.get_ref().0;
         }
     }
     Ok(robot)

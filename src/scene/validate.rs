@@ -7,8 +7,8 @@ use nalgebra::{Matrix3, Rotation3, Translation3};
 use toml::Spanned;
 
 use super::check::{
-    MAX_ANGLE, MAX_DURATION, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, check_obstacle, finite,
-    not_negative, positive, shown, within,
+    MAX_ANGLE, MAX_DURATION, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, MIN_RANGE_DEG,
+    MIN_STEP_DEG, at_least, check_obstacle, finite, not_negative, positive, shown, within,
 };
 use super::error::{Field, FieldError, ObstacleField, PlannerField, SceneError, TrajectoryField};
 use super::file::{GoalFile, ObstacleFile, PlannerFile, SceneFile, TrajectoryFile, WorldFile};
@@ -121,7 +121,7 @@ fn joint_vector(
 
 fn obstacle(src: &Source, index: usize, o: &ObstacleFile) -> Result<Ball, SceneError> {
     let ball = Ball {
-        center: *o.center.get_ref(),
+        center: o.center.get_ref().0,
         radius: *o.radius.get_ref(),
     };
     check_obstacle(&ball).map_err(|e| {
@@ -168,12 +168,8 @@ fn goal(
     }
     let pose = v.pose.as_ref().expect("one goal form is present");
     let p = pose.get_ref();
-    let flat: Vec<f64> = p
-        .position
-        .iter()
-        .chain(p.rotation.iter().flatten())
-        .copied()
-        .collect();
+    let (position, r) = (p.position.0, p.rotation.0.map(|row| row.0));
+    let flat: Vec<f64> = position.iter().chain(r.iter().flatten()).copied().collect();
     if flat.iter().any(|x| !x.is_finite()) {
         return Err(src.at(
             pose,
@@ -181,7 +177,6 @@ fn goal(
             "position and rotation must be finite numbers",
         ));
     }
-    let r = p.rotation;
     let m = Matrix3::new(
         r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2],
     );
@@ -195,7 +190,7 @@ fn goal(
         ));
     }
     Ok(Goal::Pose(Pose::from_parts(
-        Translation3::new(p.position[0], p.position[1], p.position[2]),
+        Translation3::new(position[0], position[1], position[2]),
         Rotation3::from_matrix_unchecked(m),
     )))
 }
@@ -215,7 +210,9 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
             .map_err(|e| src.at(a, key(PlannerField::Algorithm), e))?;
     }
     if let Some(s) = &p.step_deg {
-        let step = src.number(s, key(PlannerField::StepDeg), |v| positive(v, max_degrees))?;
+        let step = src.number(s, key(PlannerField::StepDeg), |v| {
+            at_least(v, MIN_STEP_DEG, max_degrees)
+        })?;
         config.step = step.to_radians();
     }
     if let Some(k) = &p.kp {
@@ -251,7 +248,9 @@ fn planner(src: &Source, p: Option<&PlannerFile>) -> Result<PlannerConfig, Scene
         config.goal_bias = Some(bias);
     }
     if let Some(r) = &p.range_deg {
-        let range = src.number(r, key(PlannerField::RangeDeg), |v| positive(v, max_degrees))?;
+        let range = src.number(r, key(PlannerField::RangeDeg), |v| {
+            at_least(v, MIN_RANGE_DEG, max_degrees)
+        })?;
         config.range = range.to_radians();
     }
     if let Some(t) = &p.time_budget_ms {
@@ -357,7 +356,9 @@ pub fn scene_from_file(
         None => builtin_robot.clone(),
     };
     let clearance = match &file.clearance {
-        Some(c) => src.number(c, Field::Clearance, |v| not_negative(v, MAX_LENGTH))?,
+        // Distances are 0 for any overlap, so a clearance of 0 could not tell touching from
+        // piercing, and no edge could be proven free next to a touching pair.
+        Some(c) => src.number(c, Field::Clearance, |v| positive(v, MAX_LENGTH))?,
         None => super::DEFAULT_CLEARANCE,
     };
     if file.obstacles.len() > MAX_OBSTACLES {

@@ -3,8 +3,8 @@
 //! stands alone.
 
 use super::file::{
-    BaseFile, CylinderFile, GoalFile, LinkFile, ObstacleFile, PlannerFile, PoseFile, RobotSection,
-    SceneFile, StartFile, TrajectoryFile, WorldFile, unspanned,
+    BaseFile, CylinderFile, Exact, GoalFile, LinkFile, ObstacleFile, PlannerFile, PoseFile,
+    RobotSection, SceneFile, StartFile, TrajectoryFile, WorldFile, unspanned,
 };
 use super::{Goal, Scene, TrajectorySettings};
 use crate::plan::PlannerConfig;
@@ -31,7 +31,7 @@ fn robot_section(robot: &Robot) -> RobotSection {
                 a: unspanned(l.a),
                 d: unspanned(l.d),
                 offset: Some(unspanned(l.offset)),
-                limits: Some(unspanned(l.limits)),
+                limits: Some(unspanned(Exact(l.limits))),
             })
         })
         .collect();
@@ -54,13 +54,17 @@ fn robot_section(robot: &Robot) -> RobotSection {
         name: Some(robot.name.clone()),
         convention: Some(robot.convention),
         base: Some(unspanned(BaseFile {
-            translation: [t.x, t.y, t.z],
-            rpy: [roll, pitch, yaw],
+            translation: Exact([t.x, t.y, t.z]),
+            rpy: Exact([roll, pitch, yaw]),
         })),
-        allowed_pairs: robot
-            .allowed_pairs
-            .as_ref()
-            .map(|pairs| unspanned(pairs.iter().map(|&[a, b]| [a as i64, b as i64]).collect())),
+        allowed_pairs: robot.allowed_pairs.as_ref().map(|pairs| {
+            unspanned(
+                pairs
+                    .iter()
+                    .map(|&[a, b]| Exact([a as i64, b as i64]))
+                    .collect(),
+            )
+        }),
         links: Some(links),
         cylinders: Some(cylinders),
     }
@@ -81,8 +85,10 @@ fn goal_file(goal: &Goal) -> GoalFile {
             let m = pose.rotation.matrix();
             GoalFile {
                 pose: Some(unspanned(PoseFile {
-                    position: [t.x, t.y, t.z],
-                    rotation: std::array::from_fn(|r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]]),
+                    position: Exact([t.x, t.y, t.z]),
+                    rotation: Exact(std::array::from_fn(|r| {
+                        Exact([m[(r, 0)], m[(r, 1)], m[(r, 2)]])
+                    })),
                 })),
                 ..GoalFile::default()
             }
@@ -125,7 +131,7 @@ pub fn scene_toml(scene: &Scene) -> Result<String, String> {
             .iter()
             .map(|b| {
                 unspanned(ObstacleFile {
-                    center: unspanned(b.center),
+                    center: unspanned(Exact(b.center)),
                     radius: unspanned(b.radius),
                 })
             })

@@ -172,6 +172,14 @@ fn check_limits(limits: &JointLimits, dof: usize, subdivisions: usize) -> Result
         });
     }
     if let Some(p) = &limits.position {
+        // One [lo, hi] per joint: counted in pairs, not in the numbers they hold.
+        if p.len() != dof {
+            return Err(TrajError::Length {
+                what: "position limits".to_string(),
+                got: p.len(),
+                expected: dof,
+            });
+        }
         let flat: Vec<f64> = p.iter().flatten().copied().collect();
         check_finite("position limits", &flat, 2 * dof)?;
         if let Some(j) = p.iter().position(|[lo, hi]| lo >= hi) {

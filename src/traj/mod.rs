@@ -22,7 +22,7 @@ mod timing;
 
 use serde::{Deserialize, Serialize};
 
-use crate::names::spelled;
+use crate::names::{shown, spelled};
 pub use bspline::{BSpline, BSplineDegree};
 pub use cartesian::{
     CartesianPath, CartesianSample, IkClosures, IkTracker, MoveLOptions, TimeLaw, move_l,
@@ -60,7 +60,7 @@ pub enum TrajError {
         expected: usize,
     },
     /// A number outside its domain, e.g. `durations[2] = -1 must be > 0`.
-    #[error("{what} = {value} must be {requirement}")]
+    #[error("{what} = {} must be {requirement}", shown(*.value))]
     Invalid {
         what: String,
         value: f64,
@@ -70,7 +70,7 @@ pub enum TrajError {
     #[error("{0}")]
     Unsupported(&'static str),
     /// Sampling would produce more than [`MAX_SAMPLES`] samples.
-    #[error("dt = {dt} over {duration} s gives more than {max} samples")]
+    #[error("dt = {} over {} s gives more than {max} samples", shown(*.dt), shown(*.duration))]
     TooManySamples { dt: f64, duration: f64, max: usize },
     /// A joint limit cannot be met, e.g. "velocity limit 1 rad/s on joint 3 infeasible with
     /// the given durations".
@@ -241,8 +241,26 @@ fn check_positive(what: &str, v: &[f64]) -> Result<(), TrajError> {
     }
 }
 
+/// The shortest segment duration accepted, s: within the joints' ranges a shorter segment's
+/// jerk and snap (∝ 1/h³, 1/h⁴) could overflow f64 (a duration of 1e-300 gave a jerk of
+/// infinity, written as `null`).
+pub const MIN_DURATION: f64 = 1e-6;
+
+/// [`check_positive`] for segment durations, which must also be at least [`MIN_DURATION`].
+fn check_durations(durations: &[f64]) -> Result<(), TrajError> {
+    check_positive("durations", durations)?;
+    match durations.iter().position(|&h| h < MIN_DURATION) {
+        Some(i) => Err(TrajError::Invalid {
+            what: format!("durations[{i}]"),
+            value: durations[i],
+            requirement: ">= 1e-6 s",
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Validates waypoints (>= 2, same length, finite) and durations (one per segment, finite,
-/// > 0); returns the number of joints.
+/// at least [`MIN_DURATION`]); returns the number of joints.
 fn validate<W: AsRef<[f64]>>(waypoints: &[W], durations: &[f64]) -> Result<usize, TrajError> {
     if waypoints.len() < 2 {
         return Err(TrajError::TooFewWaypoints(waypoints.len()));
@@ -261,7 +279,7 @@ fn validate<W: AsRef<[f64]>>(waypoints: &[W], durations: &[f64]) -> Result<usize
             expected: waypoints.len() - 1,
         });
     }
-    check_positive("durations", durations)?;
+    check_durations(durations)?;
     Ok(dof)
 }
 

@@ -2,7 +2,7 @@
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
-use super::{TrajError, check_positive};
+use super::{TrajError, check_durations};
 
 /// Below this angle between quaternions (rad, in 4-D) Slerp falls back to normalised lerp.
 const SLERP_EPS: f64 = 1e-9;
@@ -69,7 +69,7 @@ impl Squad {
                 expected: keys.len() - 1,
             });
         }
-        check_positive("durations", durations)?;
+        check_durations(durations)?;
         for (i, q) in keys.iter().enumerate() {
             check_values(&format!("orientation keys[{i}]"), q.coords.iter())?;
         }

@@ -8,6 +8,7 @@ use super::{Setting, choice_row, drag_row, fixed_line, fmt_num};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone, over_budget, plan_name};
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig, ProgressSnapshot, path_length};
+use crate::scene::{MIN_RANGE_DEG, MIN_STEP_DEG};
 
 const ALGORITHM_HINT: &str = "The planner. rrt: the seed's RRT, a fixed step steered \
     toward the goal by Kp. rrt-connect: two trees, from the start and the goal, grown toward \
@@ -61,7 +62,7 @@ pub fn show(
             model.edit(|s| s.planner.algorithm = algorithm);
         }
         let setting = Setting::new("Step (°)", STEP_HINT).applies(rrt);
-        if let Some(v) = drag_row(ui, setting, p.step.to_degrees(), 0.01..=20.0, |d| {
+        if let Some(v) = drag_row(ui, setting, p.step.to_degrees(), MIN_STEP_DEG..=20.0, |d| {
             d.speed(0.01).max_decimals(3)
         }) {
             model.edit(|s| s.planner.step = v.to_radians());
@@ -81,7 +82,8 @@ pub fn show(
         }
         let clearance = model.scene.clearance;
         let setting = Setting::new("Clearance (mm)", CLEARANCE_HINT);
-        if let Some(v) = drag_row(ui, setting, clearance * 1e3, 0.0..=200.0, |d| {
+        // Above 0, as a scene file's: a clearance of 0 cannot tell touching from piercing.
+        if let Some(v) = drag_row(ui, setting, clearance * 1e3, 0.01..=200.0, |d| {
             d.speed(0.1).max_decimals(2)
         }) {
             model.edit(|s| s.clearance = v * 1e-3);
@@ -93,9 +95,13 @@ pub fn show(
             model.edit(|s| s.planner.seed = v as u64);
         }
         let setting = Setting::new("Range (°)", RANGE_HINT).applies(!rrt);
-        if let Some(v) = drag_row(ui, setting, p.range.to_degrees(), 0.5..=180.0, |d| {
-            d.speed(0.5).max_decimals(1)
-        }) {
+        if let Some(v) = drag_row(
+            ui,
+            setting,
+            p.range.to_degrees(),
+            MIN_RANGE_DEG..=180.0,
+            |d| d.speed(0.5).max_decimals(1),
+        ) {
             model.edit(|s| s.planner.range = v.to_radians());
         }
     });
