@@ -267,3 +267,52 @@ fn bench_plot_draws_a_box_per_planner_placed_by_its_values() {
     let bad = binary::armviz(&["bench", "seed", "--queries", "1", "--plot", nowhere], "");
     assert_one_line_exit_2(&bad, "no such folder");
 }
+
+/// An image named for another format is refused before anything is planned or rendered: the
+/// name `.txt` of a PNG once failed only after the picture was drawn, and a film was written
+/// as a GIF whatever its name.
+#[test]
+fn outputs_named_for_another_format_are_refused_before_any_work() {
+    let dir = common::scratch::scratch("extensions");
+    let out = |name: &str| dir.join(name).to_str().expect("utf-8 path").to_string();
+    let cases: [(Vec<String>, &str); 4] = [
+        (
+            vec![
+                "snapshot".into(),
+                "seed".into(),
+                "--out".into(),
+                out("s.txt"),
+            ],
+            "--out",
+        ),
+        (
+            vec!["film".into(), "seed".into(), "--out".into(), out("f.png")],
+            "must end in .gif",
+        ),
+        (
+            ["cspace", "seed", "--joints", "2,3", "--out"]
+                .map(String::from)
+                .into_iter()
+                .chain([out("c.jpg")])
+                .collect(),
+            "must end in .png",
+        ),
+        (
+            ["bench", "seed", "--queries", "1", "--plot"]
+                .map(String::from)
+                .into_iter()
+                .chain([out("b.gif")])
+                .collect(),
+            "must end in .png",
+        ),
+    ];
+    for (args, needle) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = binary::armviz(&args, "");
+        assert_one_line_exit_2(&run, needle);
+        assert!(
+            std::fs::read_dir(&dir).expect("scratch").next().is_none(),
+            "{args:?} wrote"
+        );
+    }
+}

@@ -120,7 +120,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), CliError> {
             .collect::<Result<_, _>>()?,
     };
     if let Some(path) = &args.plot {
-        bench_plot::check_writable(path)?;
+        super::check_output("--plot", path, "png")?;
     }
     if queries == 0 {
         return Err(CliError::input("--queries must be at least 1"));

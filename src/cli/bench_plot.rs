@@ -205,22 +205,6 @@ fn tick_label(v: f64) -> String {
     text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// Refuses, before any planning, a plot path that cannot become a file: a folder, or one in a
-/// folder that does not exist.
-pub fn check_writable(path: &Path) -> Result<(), CliError> {
-    let shown = path.display();
-    if path.is_dir() {
-        return Err(CliError::input(format!("--plot {shown}: is a folder")));
-    }
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-    if parent.is_some_and(|p| !p.is_dir()) {
-        return Err(CliError::input(format!(
-            "--plot {shown}: no such folder to write it in"
-        )));
-    }
-    Ok(())
-}
-
 /// Writes the picture of `runs` to `path` as PNG.
 pub fn write(path: &Path, runs: &[PlannerRuns]) -> Result<(), CliError> {
     let picture = picture(runs).map_err(|e| CliError::job(format!("--plot: {e}")))?;

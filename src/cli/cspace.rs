@@ -68,6 +68,9 @@ pub fn cspace(args: &CSpaceArgs) -> Result<(), CliError> {
             "nothing to write: give --out FILE.png and/or --json",
         ));
     }
+    if let Some(out) = &args.out {
+        super::check_output("--out", out, "png")?;
+    }
     let planned = if args.plan {
         Some(super::plan::planned(&scene, &args.scene)?)
     } else {

@@ -43,6 +43,7 @@ pub struct FilmArgs {
 
 pub fn film(args: &FilmArgs) -> Result<(), CliError> {
     let scene = Scene::load(&args.scene).map_err(|e| CliError::input(e.to_string()))?;
+    super::check_output("--out", &args.out, "gif")?;
     let (width, height) = parse_size(args.size.as_deref().unwrap_or("480x360"))?;
     if !(1..=MAX_FRAMES).contains(&args.frames) {
         return Err(CliError::input(format!(

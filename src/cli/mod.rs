@@ -14,7 +14,7 @@ mod plan;
 mod snapshot;
 mod traj;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -114,6 +114,32 @@ fn print_line(text: &str) -> Result<(), CliError> {
     writeln!(out, "{text}")
         .and_then(|()| out.flush())
         .map_err(stdout_error)
+}
+
+/// Refuses, before any planning or rendering, an output path (`flag`'s value) that cannot
+/// become the `extension` file the command writes: a folder, one in a folder that does not
+/// exist, or another extension (an image named `.txt` failed only once it was rendered).
+fn check_output(flag: &str, path: &Path, extension: &str) -> Result<(), CliError> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(CliError::input(format!("{flag} {shown}: is a folder")));
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
+    if parent.is_some_and(|p| !p.is_dir()) {
+        return Err(CliError::input(format!(
+            "{flag} {shown}: no such folder to write it in"
+        )));
+    }
+    if !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case(extension))
+    {
+        return Err(CliError::input(format!(
+            "{flag} {shown}: the file written is {}, so its name must end in .{extension}",
+            extension.to_uppercase()
+        )));
+    }
+    Ok(())
 }
 
 /// Loads `--scene`, or the built-in seed scene.

@@ -71,6 +71,7 @@ fn parse_camera(text: &str) -> Result<OrbitCamera, CliError> {
 
 pub fn snapshot(args: &SnapshotArgs) -> Result<(), CliError> {
     let scene = Scene::load(&args.scene).map_err(|e| CliError::input(e.to_string()))?;
+    super::check_output("--out", &args.out, "png")?;
     let (width, height) = parse_size(args.size.as_deref().unwrap_or("960x720"))?;
     let camera = match &args.camera {
         Some(text) => parse_camera(text)?,
