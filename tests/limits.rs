@@ -446,3 +446,10 @@ fn numbers_that_would_overflow_the_output_are_refused() {
     let run = armviz(&["traj", &write(&dir, "request.json", request)], "", SHORT);
     expect_input_error(&run, &["durations[0] = 1e-300 must be >= 1e-6 s"]);
 }
+
+/// A file without end (a device) is read only up to the input limit, then refused.
+#[test]
+fn an_endless_input_file_is_refused_at_the_size_limit() {
+    let run = armviz(&["plan", "/dev/zero"], "", SHORT);
+    expect_input_error(&run, &["/dev/zero: cannot read: larger than 256 MiB"]);
+}

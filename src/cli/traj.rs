@@ -86,7 +86,7 @@ fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, String> {
 
 pub fn traj(request_path: &Path, scene: Option<&PathBuf>) -> Result<(), CliError> {
     let name = request_path.display().to_string();
-    let text = std::fs::read_to_string(request_path)
+    let text = crate::scene::read_text(request_path)
         .map_err(|e| CliError::input(format!("{name}: cannot read: {e}")))?;
     let scene = scene_or_seed(scene)?;
     let answer = traj_answer(&text, &scene, MAX_SAMPLES).map_err(|e| CliError {

@@ -137,7 +137,7 @@ impl Scene {
     /// (e.g. `seed`) loads that.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let display = path.display().to_string();
-        match std::fs::read_to_string(path) {
+        match read_text(path) {
             Ok(text) => Scene::parse(&text, &display, path.parent()),
             Err(err) => {
                 let stem = path.to_string_lossy();
@@ -174,12 +174,32 @@ impl Scene {
     }
 }
 
+/// Largest input file read, bytes: far past any scene (100 000 obstacles are some 6 MB), and a
+/// bound on what `armviz plan /dev/zero` reads before it says so.
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// The text of the file at `path`, refused past [`MAX_FILE_BYTES`].
+pub fn read_text(path: &Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let mut text = String::new();
+    std::fs::File::open(path)?
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_FILE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("larger than {} MiB", MAX_FILE_BYTES >> 20),
+        ));
+    }
+    Ok(text)
+}
+
 /// Reads a robot file named relative to the scene's folder; built-in scenes resolve against
 /// the embedded `assets/` tree.
 fn resolve_robot_file(base_dir: Option<&Path>, relative: &str) -> Result<(String, String), String> {
     if let Some(dir) = base_dir {
         let path = dir.join(relative);
-        return std::fs::read_to_string(&path)
+        return read_text(&path)
             .map(|text| (path.display().to_string(), text))
             .map_err(|e| format!("cannot read robot file {}: {e}", path.display()));
     }
