@@ -225,6 +225,12 @@ fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
                 "durations": [1], "dt": 0.1, "angular_speed": 2}"#,
             "`angular_speed` applies to a move between two poses without `durations` only",
         ),
+        // A scene file's bound on rates (1e300 came out as an infeasible limit).
+        (
+            r#"{"waypoints": [[0],[1]], "dt": 0.1, "method": "time-optimal",
+                "v_max": 1e300, "a_max": 1}"#,
+            "v_max = 1e300 is out of range (<= 10000)",
+        ),
         // One [lo, hi] per joint, counted as such.
         (
             r#"{"waypoints": [[0,0],[1,1]], "durations": [1], "dt": 0.1, "method": "min-snap",

@@ -8,8 +8,9 @@ use serde::{Deserialize, Serialize};
 use super::CliError;
 use super::kinematics::rotation_from_rows;
 use super::scene_or_seed;
+use crate::names::shown;
 use crate::robot::solve_ik;
-use crate::scene::{JointLimit, Scene, one_line};
+use crate::scene::{JointLimit, MAX_RATE, Scene, one_line};
 use crate::traj::{
     CartesianPath, EndConditions, IkClosures, JointLimits, MAX_SAMPLES, MIN_SEGMENT_DURATION,
     Method, MinSnapOptions, MoveLOptions, PiecewisePoly, RetimeLimits, RetimeOptions, Sample,
@@ -108,7 +109,7 @@ pub fn traj_answer(text: &str, scene: &Scene, max_samples: usize) -> Result<Stri
     })
 }
 
-/// A request's joint limit for `dof` joints: every value finite and > 0.
+/// A request's joint limit for `dof` joints: every value finite, > 0 and at most `MAX_RATE`.
 fn joint_limit(
     name: &str,
     limit: Option<&JointLimit>,
@@ -132,6 +133,14 @@ fn joint_limit(
             JointLimit::PerJoint(_) => format!("{name}[{j}]"),
         };
         positive(&what, Some(*v))?;
+        // A scene file's bound: 1e300 overflowed the retiming's squares into "infeasible".
+        if *v > MAX_RATE {
+            return Err(format!(
+                "{what} = {} is out of range (<= {})",
+                shown(*v),
+                shown(MAX_RATE)
+            ));
+        }
     }
     Ok(Some(values))
 }
