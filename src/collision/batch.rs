@@ -44,6 +44,10 @@ pub(super) struct BatchInput<'a> {
     pub need: F4,
     pub weights: &'a [f64],
     pub pair_weights: &'a [f64],
+    /// Stop at the first cylinder or pair that makes any lane collide: the lanes found
+    /// colliding by then say what hit, and every other lane gets radius 0, which covers
+    /// nothing and so is sound. For an edge proof, which ends at any collision.
+    pub first_hit_ends: bool,
 }
 
 /// Configurations [`CollisionWorld::are_free`] checks at once.
@@ -76,6 +80,7 @@ impl CollisionWorld {
             need: F4::splat(0.0),
             weights: &zeros[..self.cylinder_count()],
             pair_weights: &zeros[..self.pairs().len()],
+            first_hit_ends: false,
         };
         let radii = self.batch_radii(input, scratch);
         (scratch.lane_q, scratch.zeros) = (lane_q, zeros);
@@ -126,6 +131,7 @@ impl CollisionWorld {
             need,
             weights,
             pair_weights,
+            first_hit_ends,
         } = input;
         let clearance = F4::splat(self.clearance());
         self.pose_lanes(q, scratch);
@@ -179,6 +185,10 @@ impl CollisionWorld {
                         collides[lane] = true;
                     }
                 }
+                if first_hit_ends {
+                    return first_static
+                        .map(|hit| hit.map_or(Ok(0.0), |k| Err(LaneHit::Static(k))));
+                }
             }
             if w > 0.0 {
                 radius = radius.min(margin / F4::splat(w));
@@ -222,6 +232,9 @@ impl CollisionWorld {
                 if inscribed.0[lane] < self.clearance() {
                     collides[lane] = true;
                     first_pair[lane] = Some(index);
+                    if first_hit_ends {
+                        break;
+                    }
                     continue;
                 }
                 let (pa, pb) = (
@@ -233,14 +246,21 @@ impl CollisionWorld {
                 if lower < self.clearance() {
                     collides[lane] = true;
                     first_pair[lane] = Some(index);
+                    if first_hit_ends {
+                        break;
+                    }
                 }
                 margin.0[lane] = lower - self.clearance();
+            }
+            if first_hit_ends && collides.contains(&true) {
+                break;
             }
             if w > 0.0 {
                 radius = F4::select(far, radius, radius.min(margin / F4::splat(w)));
             }
         }
         let verdict = |lane: usize| match (first_static[lane], first_pair[lane]) {
+            _ if first_hit_ends && collides.contains(&true) && !collides[lane] => Ok(0.0),
             (Some(k), _) => Err(LaneHit::Static(k)),
             (None, Some(index)) => Err(LaneHit::Pair(index)),
             (None, None) => Ok(radius.0[lane]),

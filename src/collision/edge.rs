@@ -499,6 +499,7 @@ impl CollisionWorld {
             need,
             weights: &scratch.weights,
             pair_weights: &scratch.pair_weights,
+            first_hit_ends: true,
         };
         let found = self.batch_radii(input, &mut scratch.batch);
         // The colliding lanes by s, without a list: a round's points are in order within an
@@ -624,6 +625,7 @@ mod tests {
     fn the_batch_gives_the_reference_radii_and_contacts() {
         let mut rng = ChaCha8Rng::seed_from_u64(13);
         let (mut free, mut colliding, mut kinds) = (0, 0, [0; 3]);
+        let mut ended_early = 0;
         for (name, _) in BUILTIN_SCENES {
             let scene = builtin_scene(name).expect("built in");
             // The seed's table read as standard DH too: the batch builds either convention.
@@ -668,6 +670,7 @@ mod tests {
                         need,
                         weights: &scratch.weights,
                         pair_weights: &scratch.pair_weights,
+                        first_hit_ends: false,
                     };
                     let found = world.batch_radii(input, &mut scratch.batch);
                     let mut portable_scratch = BatchScratch::default();
@@ -675,6 +678,31 @@ mod tests {
                     let portable =
                         unsafe { world.batch_radii_lanes::<false>(input, &mut portable_scratch) };
                     assert_eq!(found, portable, "{name}: the same bits without AVX2");
+                    // Ended at the first hit, as an edge proof asks: the lanes it finds
+                    // colliding are the whole batch's, with the same hit, and the others get
+                    // radius 0; with no hit it is the whole batch.
+                    let ended = world.batch_radii(
+                        BatchInput {
+                            first_hit_ends: true,
+                            ..input
+                        },
+                        &mut BatchScratch::default(),
+                    );
+                    if found.iter().all(Result::is_ok) {
+                        assert_eq!(ended, found, "{name}: no hit, nothing ended");
+                    } else {
+                        assert!(ended.iter().any(Result::is_err), "{name}: {ended:?}");
+                        for (got, whole) in ended.iter().zip(&found) {
+                            match got {
+                                Err(_) => assert_eq!(got, whole, "{name}"),
+                                Ok(r) => assert_eq!(*r, 0.0, "{name}: {ended:?}"),
+                            }
+                        }
+                        ended_early += usize::from(
+                            ended.iter().filter(|r| r.is_err()).count()
+                                < found.iter().filter(|r| r.is_err()).count(),
+                        );
+                    }
                     for (lane, config) in configs.iter().enumerate() {
                         scratch.q.clone_from(config);
                         scratch.margins.resize(world.cylinder_count(), 0.0);
@@ -718,6 +746,10 @@ mod tests {
             "{free} free, {colliding} colliding"
         );
         assert!(kinds.iter().all(|&n| n > 50), "contacts by kind: {kinds:?}");
+        assert!(
+            ended_early > 100,
+            "{ended_early} batches ended before their last hit"
+        );
     }
 
     /// A round's points for an uncovered interval lie in order inside the part its ends'
