@@ -401,6 +401,14 @@ fn arrays_longer_than_their_key_takes_are_refused_with_their_line() {
             4,
             "invalid length 3, expected an array of length 2",
         ),
+        // A row of a multi-line array is placed on its own line.
+        (
+            seed_like(
+                "[robot]\nlimits = [\n  [-3, 3],\n  [-3, 3, 77],\n  [-3, 3], [-3, 3], [-3, 3], [-3, 3]]\n",
+            ),
+            6,
+            "invalid length 3, expected an array of length 2",
+        ),
         (
             format!("name = \"limits\"\n[start]\nq = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]\n{rotation}"),
             5,
@@ -444,7 +452,7 @@ fn numbers_that_would_overflow_the_output_are_refused() {
     let dir = scratch("overflow");
     let request = "{\"waypoints\":[[0,0],[1,1]],\"durations\":[1e-300],\"dt\":0.01}";
     let run = armviz(&["traj", &write(&dir, "request.json", request)], "", SHORT);
-    expect_input_error(&run, &["durations[0] = 1e-300 must be >= 1e-6 s"]);
+    expect_input_error(&run, &["durations[0] = 1e-300 must be >= 0.000001 s"]);
 }
 
 /// A file without end (a device) is read only up to the input limit, then refused.

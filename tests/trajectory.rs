@@ -225,6 +225,22 @@ fn traj_requests_follow_the_contract_and_bad_ones_exit_2() {
                 "durations": [1], "dt": 0.1, "angular_speed": 2}"#,
             "`angular_speed` applies to a move between two poses without `durations` only",
         ),
+        // A scene file's bounds on angles and rates (waypoints of 1e307 wrote a null jerk).
+        (
+            r#"{"waypoints": [[0],[1e307]], "durations": [1], "dt": 0.1}"#,
+            "waypoints[1][0] = 1e307 is out of range (|x| <= 10000)",
+        ),
+        (
+            r#"{"waypoints": [[0],[1]], "durations": [1], "dt": 0.1, "end_jerk": [1e20]}"#,
+            "end_jerk[0] = 1e20 is out of range (|x| <= 10000)",
+        ),
+        // A joint limit on a Cartesian move is refused as such, not counted against joints.
+        (
+            r#"{"poses": [{"position": [0.4, 0.1, 0.5], "rotation": [[1,0,0],[0,1,0],[0,0,1]]},
+                         {"position": [0.4, 0.2, 0.5], "rotation": [[1,0,0],[0,1,0],[0,0,1]]}],
+                "dt": 0.1, "v_max": [1, 2]}"#,
+            "`v_max` applies to `waypoints` only",
+        ),
         // A scene file's bound on rates (1e300 came out as an infeasible limit).
         (
             r#"{"waypoints": [[0],[1]], "dt": 0.1, "method": "time-optimal",

@@ -283,7 +283,7 @@ fn outputs_named_for_another_format_are_refused_before_any_work() {
                 "--out".into(),
                 out("s.txt"),
             ],
-            "--out",
+            "must end in .png",
         ),
         (
             vec!["film".into(), "seed".into(), "--out".into(), out("f.png")],

@@ -69,7 +69,7 @@ pub(super) fn check(
 ) -> Result<LineAnswer, String> {
     joint_vector(&req.q, scene.robot.dof(), "q")?;
     let clearance = match req.clearance {
-        Some(c) if !c.is_finite() || !(0.0..=MAX_LENGTH).contains(&c) => {
+        Some(c) if !(0.0..=MAX_LENGTH).contains(&c) => {
             return Err(format!(
                 "clearance = {} must be in [0, {}] m",
                 shown(c),

@@ -10,7 +10,7 @@ use super::kinematics::rotation_from_rows;
 use super::scene_or_seed;
 use crate::names::shown;
 use crate::robot::solve_ik;
-use crate::scene::{JointLimit, MAX_RATE, Scene, one_line};
+use crate::scene::{JointLimit, MAX_ANGLE, MAX_RATE, Scene, one_line};
 use crate::traj::{
     CartesianPath, EndConditions, IkClosures, JointLimits, MAX_SAMPLES, MIN_SEGMENT_DURATION,
     Method, MinSnapOptions, MoveLOptions, PiecewisePoly, RetimeLimits, RetimeOptions, Sample,
@@ -79,7 +79,7 @@ struct CartesianAnswer {
 fn positive(name: &str, v: Option<f64>) -> Result<Option<f64>, String> {
     match v {
         Some(x) if !(x.is_finite() && x > 0.0) => {
-            Err(format!("{name} = {x} must be a finite number > 0"))
+            Err(format!("{name} = {} must be a finite number > 0", shown(x)))
         }
         other => Ok(other),
     }
@@ -149,17 +149,10 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
     let request: TrajRequest =
         serde_json::from_str(text).map_err(|e| CliError::input(e.to_string()))?;
     let bad = CliError::input;
-    let dof = match &request.waypoints {
-        Some(w) => w.first().map_or(0, Vec::len),
-        None => scene.robot.dof(),
-    };
-    let v_max = joint_limit("v_max", request.v_max.as_ref(), dof).map_err(bad)?;
-    let a_max = joint_limit("a_max", request.a_max.as_ref(), dof).map_err(bad)?;
-    let j_max = joint_limit("j_max", request.j_max.as_ref(), dof).map_err(bad)?;
     if !(request.dt.is_finite() && request.dt > 0.0) {
         return Err(bad(format!(
             "dt = {} must be a finite number > 0",
-            request.dt
+            shown(request.dt)
         )));
     }
     let budget = SampleBudget {
@@ -178,10 +171,14 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
                 ],
                 "`poses`",
             )?;
+            let dof = waypoints.first().map_or(0, Vec::len);
+            let limit = |name, value: Option<&JointLimit>| {
+                joint_limit(name, value, dof).map_err(CliError::input)
+            };
             let limits = Limits {
-                v_max,
-                a_max,
-                j_max,
+                v_max: limit("v_max", request.v_max.as_ref())?,
+                a_max: limit("a_max", request.a_max.as_ref())?,
+                j_max: limit("j_max", request.j_max.as_ref())?,
             };
             joint_space(&request, waypoints, &limits, budget)
         }
@@ -204,6 +201,19 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
             )?;
             cartesian(&request, poses, scene, budget)
         }
+    }
+}
+
+/// Refuses a value of `values` (`key`) beyond ±`max`; non-finite ones are the trajectory
+/// builders' to name.
+fn within(key: &str, values: &[f64], max: f64) -> Result<(), String> {
+    match values.iter().position(|v| v.abs() > max && v.is_finite()) {
+        Some(j) => Err(format!(
+            "{key}[{j}] = {} is out of range (|x| <= {})",
+            shown(values[j]),
+            shown(max)
+        )),
+        None => Ok(()),
     }
 }
 
@@ -246,6 +256,23 @@ fn joint_space(
     budget: SampleBudget,
 ) -> Result<String, CliError> {
     let bad = CliError::input;
+    // A scene file's bounds on angles and rates: past them a segment's derivatives could
+    // overflow into `null` (waypoints of 1e307 rad did).
+    for (i, w) in waypoints.iter().enumerate() {
+        within(&format!("waypoints[{i}]"), w, MAX_ANGLE).map_err(bad)?;
+    }
+    for (key, values) in [
+        ("start_velocity", &request.start_velocity),
+        ("end_velocity", &request.end_velocity),
+        ("start_acceleration", &request.start_acceleration),
+        ("end_acceleration", &request.end_acceleration),
+        ("start_jerk", &request.start_jerk),
+        ("end_jerk", &request.end_jerk),
+    ] {
+        if let Some(v) = values {
+            within(key, v, MAX_RATE).map_err(bad)?;
+        }
+    }
     let (v_max, a_max) = (limits.v_max.as_ref(), limits.a_max.as_ref());
     let method: Method = request
         .method

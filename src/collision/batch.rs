@@ -88,7 +88,9 @@ impl CollisionWorld {
     }
 
     /// `free_radius` of the input's four configurations, each up to its lane of `need`: the
-    /// radius of a lane that keeps the clearance, what hit one that does not.
+    /// radius of a lane that keeps the clearance, what hit one that does not. With
+    /// `first_hit_ends`, once a lane has hit, `Ok(0.0)` of another says nothing of whether it
+    /// is free: only that its radius covers nothing.
     pub(super) fn batch_radii(
         &self,
         input: BatchInput,

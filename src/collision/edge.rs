@@ -473,8 +473,10 @@ impl CollisionWorld {
         self.free_radius(scratch, need)
     }
 
-    /// Free radii of the [`LANES`] points `(s, need)` of one round, checked together; the
-    /// contact of the one with the smallest s that collides ends the round.
+    /// Free radii of the [`LANES`] points `(s, need)` of one round, checked together. A
+    /// collision ends the round with the contact of the smallest s among the lanes the batch
+    /// found colliding before it stopped (at its first hit): not necessarily the first
+    /// colliding point of the round.
     fn check_round(
         &self,
         round: &[(f64, f64)],

@@ -25,8 +25,8 @@ pub const MAX_RATE: f64 = 1.0e4;
 pub const MAX_DURATION: f64 = 86_400.0;
 /// Smallest control period accepted, seconds.
 pub const MIN_DT: f64 = 1e-6;
-/// Smallest RRT step accepted, degrees: each iteration is one step, and below an ulp of the
-/// joint angles a step makes no progress at all.
+/// Smallest RRT step accepted, degrees: the window's lower end, far below any useful step (the
+/// seed's is 0.2°); a step of 1e-300° made no progress at all, at 50 ms an iteration.
 pub const MIN_STEP_DEG: f64 = 0.01;
 /// Smallest RRT-Connect range accepted, degrees: a connect runs step after step within one
 /// iteration, so the range bounds how long an iteration can take (3 rad in 344 steps).

@@ -7,7 +7,7 @@
 
 use std::ops::Range;
 
-use serde::de::Error as _;
+use serde::de::{Error as _, IgnoredAny, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use toml::Spanned;
 
@@ -22,12 +22,37 @@ pub struct Exact<T, const N: usize>(pub [T; N]);
 
 impl<'de, T: Deserialize<'de>, const N: usize> Deserialize<'de> for Exact<T, N> {
     fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        let items = Vec::<T>::deserialize(deserializer)?;
-        let len = items.len();
-        <[T; N]>::try_from(items).map(Exact).map_err(|_| {
-            let expected = format!("an array of length {N}");
-            D::Error::invalid_length(len, &expected.as_str())
-        })
+        deserializer.deserialize_seq(ExactVisitor(std::marker::PhantomData))
+    }
+}
+
+/// Reads [`Exact`] element by element, so that a length error is raised while the array is
+/// read and carries its line, and a value that is no array is told what is expected.
+struct ExactVisitor<T, const N: usize>(std::marker::PhantomData<T>);
+
+impl<'de, T: Deserialize<'de>, const N: usize> Visitor<'de> for ExactVisitor<T, N> {
+    type Value = Exact<T, N>;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "an array of length {N}")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+        let mut items = Vec::with_capacity(N);
+        while items.len() < N {
+            match seq.next_element()? {
+                Some(item) => items.push(item),
+                None => return Err(A::Error::invalid_length(items.len(), &self)),
+            }
+        }
+        let mut len = N;
+        while seq.next_element::<IgnoredAny>()?.is_some() {
+            len += 1;
+        }
+        match <[T; N]>::try_from(items) {
+            Ok(array) if len == N => Ok(Exact(array)),
+            _ => Err(A::Error::invalid_length(len, &self)),
+        }
     }
 }
 

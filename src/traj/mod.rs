@@ -241,26 +241,27 @@ fn check_positive(what: &str, v: &[f64]) -> Result<(), TrajError> {
     }
 }
 
-/// The shortest segment duration accepted, s: within the joints' ranges a shorter segment's
-/// jerk and snap (∝ 1/h³, 1/h⁴) could overflow f64 (a duration of 1e-300 gave a jerk of
-/// infinity, written as `null`).
-pub const MIN_DURATION: f64 = 1e-6;
+/// The shortest segment duration a caller may give, s (armviz allocates no segment shorter
+/// than `MIN_SEGMENT_DURATION`): within the joints' ranges a shorter segment's jerk and snap
+/// (∝ 1/h³, 1/h⁴) could overflow f64 (a duration of 1e-300 gave a jerk of infinity, written
+/// as `null`).
+const MIN_GIVEN_DURATION: f64 = 1e-6;
 
-/// [`check_positive`] for segment durations, which must also be at least [`MIN_DURATION`].
+/// [`check_positive`] for segment durations, which must also be at least [`MIN_GIVEN_DURATION`].
 fn check_durations(durations: &[f64]) -> Result<(), TrajError> {
     check_positive("durations", durations)?;
-    match durations.iter().position(|&h| h < MIN_DURATION) {
+    match durations.iter().position(|&h| h < MIN_GIVEN_DURATION) {
         Some(i) => Err(TrajError::Invalid {
             what: format!("durations[{i}]"),
             value: durations[i],
-            requirement: ">= 1e-6 s",
+            requirement: ">= 0.000001 s",
         }),
         None => Ok(()),
     }
 }
 
 /// Validates waypoints (>= 2, same length, finite) and durations (one per segment, finite,
-/// at least [`MIN_DURATION`]); returns the number of joints.
+/// at least [`MIN_GIVEN_DURATION`]); returns the number of joints.
 fn validate<W: AsRef<[f64]>>(waypoints: &[W], durations: &[f64]) -> Result<usize, TrajError> {
     if waypoints.len() < 2 {
         return Err(TrajError::TooFewWaypoints(waypoints.len()));
@@ -299,6 +300,17 @@ mod tests {
         assert_eq!(e.to_string(), "durations[2] = -1 must be > 0");
         let e = min_jerk(&w, &[1.0, f64::NAN, 1.0], &EndConditions::default()).unwrap_err();
         assert_eq!(e.to_string(), "durations[1] = NaN must be finite and > 0");
+        // The floor's words say the constant.
+        let e = check_durations(&[1.0, MIN_GIVEN_DURATION / 2.0]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "durations[1] = {} must be >= {} s",
+                shown(MIN_GIVEN_DURATION / 2.0),
+                shown(MIN_GIVEN_DURATION)
+            )
+        );
+        assert!(check_durations(&[MIN_GIVEN_DURATION]).is_ok());
         let e = min_jerk(&w, &[1.0, 1.0], &EndConditions::default()).unwrap_err();
         assert_eq!(e.to_string(), "durations has 2 values, expected 3");
         let e = min_jerk(&w[..1], &[], &EndConditions::default()).unwrap_err();

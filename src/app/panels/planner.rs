@@ -10,6 +10,10 @@ use crate::app::status::{Message, Tone, over_budget, plan_name};
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig, ProgressSnapshot, path_length};
 use crate::scene::{MIN_RANGE_DEG, MIN_STEP_DEG};
 
+/// The panel's own floor for the clearance, mm: a scene file may give any clearance above 0
+/// (one of 0 cannot tell touching from piercing), and a drag needs a lower end.
+const MIN_CLEARANCE_MM: f64 = 0.01;
+
 const ALGORITHM_HINT: &str = "The planner. rrt: the seed's RRT, a fixed step steered \
     toward the goal by Kp. rrt-connect: two trees, from the start and the goal, grown toward \
     each other with long proven edges. rrt-star: keeps rewiring toward a shorter path until \
@@ -82,10 +86,13 @@ pub fn show(
         }
         let clearance = model.scene.clearance;
         let setting = Setting::new("Clearance (mm)", CLEARANCE_HINT);
-        // Above 0, as a scene file's: a clearance of 0 cannot tell touching from piercing.
-        if let Some(v) = drag_row(ui, setting, clearance * 1e3, 0.01..=200.0, |d| {
-            d.speed(0.1).max_decimals(2)
-        }) {
+        if let Some(v) = drag_row(
+            ui,
+            setting,
+            clearance * 1e3,
+            MIN_CLEARANCE_MM..=200.0,
+            |d| d.speed(0.1).max_decimals(2),
+        ) {
             model.edit(|s| s.clearance = v * 1e-3);
         }
         let setting = Setting::new("Seed", SEED_HINT);
