@@ -461,3 +461,24 @@ fn an_endless_input_file_is_refused_at_the_size_limit() {
     let run = armviz(&["plan", "/dev/zero"], "", SHORT);
     expect_input_error(&run, &["/dev/zero: cannot read: larger than 256 MiB"]);
 }
+
+/// An input line without end (`fk < /dev/zero`) is read only up to the input limit, then
+/// refused naming the line; it grew until the memory cap aborted the run.
+#[test]
+fn an_endless_input_line_is_refused_at_the_size_limit() {
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v {MEMORY_KIB} && exec \"$0\" fk < /dev/zero"
+        ))
+        .arg(env!("CARGO_BIN_EXE_armviz"))
+        .output()
+        .expect("sh runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("stdin:1: cannot read: line longer than 256 MiB"),
+        "{stderr}"
+    );
+}

@@ -1,7 +1,7 @@
 //! The JSON Lines of `fk`, `check` and `ik`: one output line per input line, in order; a
 //! malformed line stops with exit 2 naming its line number.
 
-use std::io::{BufRead, BufWriter, Write};
+use std::io::{BufRead, BufWriter, Read, Write};
 
 use serde::de::DeserializeOwned;
 
@@ -9,7 +9,7 @@ use super::CliError;
 use super::line::LineAnswer;
 use super::{check, kinematics};
 use crate::collision::CollisionWorld;
-use crate::scene::{Scene, one_line};
+use crate::scene::{MAX_FILE_BYTES, Scene, one_line};
 
 /// The commands that answer JSON Lines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,10 +64,15 @@ pub fn process(answerer: &LineAnswerer) -> Result<(), CliError> {
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
     let mut failures = 0usize;
-    for (index, line) in stdin.lock().lines().enumerate() {
-        let number = index + 1;
-        let line =
-            line.map_err(|e| CliError::input(format!("stdin:{number}: cannot read: {e}")))?;
+    let mut input = stdin.lock();
+    for number in 1.. {
+        let line = match next_line(&mut input) {
+            Ok(Some(line)) => line,
+            Ok(None) => break,
+            Err(e) => {
+                return Err(CliError::input(format!("stdin:{number}: cannot read: {e}")));
+            }
+        };
         if line.trim().is_empty() {
             continue;
         }
@@ -89,4 +94,34 @@ pub fn process(answerer: &LineAnswerer) -> Result<(), CliError> {
         )));
     }
     Ok(())
+}
+
+/// The next line of `input` without its `\n` or `\r\n`, `None` at the end. A line is read
+/// only up to the input limit, so an endless one (`armviz fk < /dev/zero`) is refused rather
+/// than grown until memory runs out.
+fn next_line(input: &mut impl BufRead) -> std::io::Result<Option<String>> {
+    let mut bytes = Vec::new();
+    input
+        .take(MAX_FILE_BYTES + 1)
+        .read_until(b'\n', &mut bytes)?;
+    if bytes.is_empty() {
+        return Ok(None);
+    }
+    if bytes.last() == Some(&b'\n') {
+        bytes.pop();
+        if bytes.last() == Some(&b'\r') {
+            bytes.pop();
+        }
+    } else if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("line longer than {} MiB", MAX_FILE_BYTES >> 20),
+        ));
+    }
+    String::from_utf8(bytes).map(Some).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        )
+    })
 }
