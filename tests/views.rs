@@ -274,40 +274,28 @@ fn bench_plot_draws_a_box_per_planner_placed_by_its_values() {
 #[test]
 fn outputs_named_for_another_format_are_refused_before_any_work() {
     let dir = common::scratch::scratch("extensions");
-    let out = |name: &str| dir.join(name).to_str().expect("utf-8 path").to_string();
-    let cases: [(Vec<String>, &str); 4] = [
+    // (the command before its output, the output's name, what the refusal says)
+    let cases: [(&[&str], &str, &str); 4] = [
+        (&["snapshot", "seed", "--out"], "s.txt", "must end in .png"),
+        (&["film", "seed", "--out"], "f.png", "must end in .gif"),
         (
-            vec![
-                "snapshot".into(),
-                "seed".into(),
-                "--out".into(),
-                out("s.txt"),
-            ],
+            &["cspace", "seed", "--joints", "2,3", "--out"],
+            "c.jpg",
             "must end in .png",
         ),
         (
-            vec!["film".into(), "seed".into(), "--out".into(), out("f.png")],
-            "must end in .gif",
-        ),
-        (
-            ["cspace", "seed", "--joints", "2,3", "--out"]
-                .map(String::from)
-                .into_iter()
-                .chain([out("c.jpg")])
-                .collect(),
-            "must end in .png",
-        ),
-        (
-            ["bench", "seed", "--queries", "1", "--plot"]
-                .map(String::from)
-                .into_iter()
-                .chain([out("b.gif")])
-                .collect(),
+            &["bench", "seed", "--queries", "1", "--plot"],
+            "b.gif",
             "must end in .png",
         ),
     ];
-    for (args, needle) in cases {
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    for (command, name, needle) in cases {
+        let out = dir.join(name);
+        let args: Vec<&str> = command
+            .iter()
+            .copied()
+            .chain([out.to_str().expect("utf-8 path")])
+            .collect();
         let run = binary::armviz(&args, "");
         assert_one_line_exit_2(&run, needle);
         assert!(

@@ -9,7 +9,7 @@ use super::CliError;
 use super::line::LineAnswer;
 use super::{check, kinematics};
 use crate::collision::CollisionWorld;
-use crate::scene::{MAX_FILE_BYTES, Scene, one_line};
+use crate::scene::{MAX_FILE_BYTES, Scene, one_line, past_input_limit, utf8_text};
 
 /// The commands that answer JSON Lines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -113,15 +113,7 @@ fn next_line(input: &mut impl BufRead) -> std::io::Result<Option<String>> {
             bytes.pop();
         }
     } else if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::FileTooLarge,
-            format!("line longer than {} MiB", MAX_FILE_BYTES >> 20),
-        ));
+        return Err(past_input_limit("line longer than"));
     }
-    String::from_utf8(bytes).map(Some).map_err(|_| {
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "stream did not contain valid UTF-8",
-        )
-    })
+    utf8_text(bytes).map(Some)
 }

@@ -42,12 +42,18 @@ pub fn joint_vector(q: &[f64], dof: usize, key: &str) -> Result<(), String> {
         return Err(format!("{key}[{j}] = {v} is not a finite number"));
     }
     // A scene file's limit: past it a joint's sine and cosine lose their digits.
-    if let Some((j, v)) = q.iter().enumerate().find(|(_, v)| v.abs() > MAX_ANGLE) {
-        return Err(format!(
+    values_within(key, q, MAX_ANGLE)
+}
+
+/// Refuses a value of `values` (`key`) beyond ±`max`; non-finite ones are left to the caller
+/// to name.
+pub fn values_within(key: &str, values: &[f64], max: f64) -> Result<(), String> {
+    match values.iter().position(|v| v.abs() > max && v.is_finite()) {
+        Some(j) => Err(format!(
             "{key}[{j}] = {} is out of range (|x| <= {})",
-            shown(*v),
-            shown(MAX_ANGLE)
-        ));
+            shown(values[j]),
+            shown(max)
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }

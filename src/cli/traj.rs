@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::CliError;
 use super::kinematics::rotation_from_rows;
+use super::line::values_within;
 use super::scene_or_seed;
 use crate::names::shown;
 use crate::robot::solve_ik;
@@ -204,19 +205,6 @@ fn answer(text: &str, scene: &Scene, max_samples: usize) -> Result<String, CliEr
     }
 }
 
-/// Refuses a value of `values` (`key`) beyond ±`max`; non-finite ones are the trajectory
-/// builders' to name.
-fn within(key: &str, values: &[f64], max: f64) -> Result<(), String> {
-    match values.iter().position(|v| v.abs() > max && v.is_finite()) {
-        Some(j) => Err(format!(
-            "{key}[{j}] = {} is out of range (|x| <= {})",
-            shown(values[j]),
-            shown(max)
-        )),
-        None => Ok(()),
-    }
-}
-
 /// Refuses the first key of `keys` (name, given) that the request gives: one that does not
 /// apply to its kind of move would otherwise be ignored without a word.
 fn refuse_given(keys: &[(&str, bool)], applies_to: &str) -> Result<(), CliError> {
@@ -259,7 +247,7 @@ fn joint_space(
     // A scene file's bounds on angles and rates: past them a segment's derivatives could
     // overflow into `null` (waypoints of 1e307 rad did).
     for (i, w) in waypoints.iter().enumerate() {
-        within(&format!("waypoints[{i}]"), w, MAX_ANGLE).map_err(bad)?;
+        values_within(&format!("waypoints[{i}]"), w, MAX_ANGLE).map_err(bad)?;
     }
     for (key, values) in [
         ("start_velocity", &request.start_velocity),
@@ -270,7 +258,7 @@ fn joint_space(
         ("end_jerk", &request.end_jerk),
     ] {
         if let Some(v) = values {
-            within(key, v, MAX_RATE).map_err(bad)?;
+            values_within(key, v, MAX_RATE).map_err(bad)?;
         }
     }
     let (v_max, a_max) = (limits.v_max.as_ref(), limits.a_max.as_ref());

@@ -3,10 +3,9 @@
 //! file and line). Each kind of number has its own range: a length, an angle, a gain or rate,
 //! a duration.
 
-pub(super) use crate::names::shown;
-
 use super::error::{BaseField, CylinderField, FieldError, LinkField, ObstacleField, RobotField};
 use crate::collision::Ball;
+use crate::names::shown;
 use crate::robot::{Link, LinkCylinder, Pose, Robot};
 
 /// Most joints a chain may have; bounds every per-joint allocation.

@@ -187,11 +187,21 @@ pub fn read_text(path: &Path) -> std::io::Result<String> {
         .read_to_end(&mut bytes)?;
     // The size first: the cut may fall inside a character.
     if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::FileTooLarge,
-            format!("larger than {} MiB", MAX_FILE_BYTES >> 20),
-        ));
+        return Err(past_input_limit("larger than"));
     }
+    utf8_text(bytes)
+}
+
+/// The error of an input cut at [`MAX_FILE_BYTES`]: `what` ("larger than") the limit.
+pub(crate) fn past_input_limit(what: &str) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::FileTooLarge,
+        format!("{what} {} MiB", MAX_FILE_BYTES >> 20),
+    )
+}
+
+/// `bytes` as text, in the words `read_to_string` uses for bytes that are not UTF-8.
+pub(crate) fn utf8_text(bytes: Vec<u8>) -> std::io::Result<String> {
     String::from_utf8(bytes).map_err(|_| {
         std::io::Error::new(
             std::io::ErrorKind::InvalidData,

@@ -8,13 +8,14 @@ use toml::Spanned;
 
 use super::check::{
     MAX_ANGLE, MAX_DURATION, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, MIN_RANGE_DEG,
-    MIN_STEP_DEG, at_least, check_obstacle, finite, not_negative, positive, shown, within,
+    MIN_STEP_DEG, at_least, check_obstacle, finite, not_negative, positive, within,
 };
 use super::error::{Field, FieldError, ObstacleField, PlannerField, SceneError, TrajectoryField};
 use super::file::{GoalFile, ObstacleFile, PlannerFile, SceneFile, TrajectoryFile, WorldFile};
 use super::read_robot::{RobotResolver, robot_from_section};
 use super::{Goal, JointLimit, Scene, TrajectorySettings};
 use crate::collision::{Ball, WorldOptions};
+use crate::names::shown;
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig};
 use crate::robot::{Pose, Robot};
 use crate::traj::Method;
