@@ -49,7 +49,12 @@ impl CollisionWorld {
     pub fn is_free(&self, q: &[f64], scratch: &mut Scratch) -> bool {
         let clearance = self.clearance();
         let floor = self.options().floor;
-        let cylinders = self.pose_cylinders(q, scratch);
+        self.pose_cylinders(q, scratch);
+        let Scratch {
+            cylinders, spheres, ..
+        } = scratch;
+        spheres.clear();
+        spheres.extend(cylinders.iter().map(PosedCylinder::bounding_sphere));
         let keeps_clearance = |k: usize, cylinder: &PosedCylinder, slot: &CylinderSlot| {
             if let Some(z) = floor
                 && !slot.is_static()
@@ -60,7 +65,7 @@ impl CollisionWorld {
             if let Some(fixed) = self.fixed_nearest(k) {
                 return fixed.is_none_or(|p| p.distance >= clearance);
             }
-            let (centre, reach) = cylinder.bounding_sphere();
+            let (centre, reach) = spheres[k];
             self.active_obstacles().all(|(_, obstacle)| {
                 let (c, r) = obstacle.bounding_sphere();
                 let bound = reach + r + clearance;
@@ -75,6 +80,11 @@ impl CollisionWorld {
             .all(|(k, (cylinder, slot))| keeps_clearance(k, cylinder, slot));
         static_free
             && self.pairs().iter().all(|pair| {
+                let [(centre_a, reach_a), (centre_b, reach_b)] = pair.cylinders.map(|k| spheres[k]);
+                let apart = clearance + reach_a + reach_b;
+                if (centre_a - centre_b).norm_squared() >= apart * apart {
+                    return true;
+                }
                 let [a, b] = pair.cylinders.map(|k| &cylinders[k]);
                 // Between the capsules around the cylinders and those inside them only the
                 // GJK bracket decides: on random configurations with the world the inner ones

@@ -62,7 +62,9 @@ impl CylinderSlot {
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     frames: Vec<Pose>,
-    cylinders: Vec<PosedCylinder>,
+    pub(super) cylinders: Vec<PosedCylinder>,
+    /// The posed cylinders' bounding spheres, where a check screens pairs with them.
+    pub(super) spheres: Vec<(Point3<f64>, f64)>,
 }
 
 /// A robot, its cylinders, the obstacles it must avoid and the clearance; with
