@@ -157,7 +157,7 @@ impl CollisionWorld {
                     }
                 }
                 None => {
-                    let reach = F4::splat(slot.bounding_radius());
+                    let reach = F4::splat(slot.bounding_radius);
                     for (_, obstacle) in self.active_obstacles() {
                         let Obstacle::Ball(ball) = obstacle;
                         let centre = lanes::splat_point(ball.center);
@@ -208,7 +208,7 @@ impl CollisionWorld {
                 } else {
                     F4::splat(0.0)
                 };
-            let apart = enough + F4::splat(slot_a.bounding_radius() + slot_b.bounding_radius());
+            let apart = enough + F4::splat(slot_a.bounding_radius + slot_b.bounding_radius);
             let offset = lanes::sub(ca.centre, cb.centre);
             // SAFETY: this function's own contract.
             let near = unsafe { lanes::shorter_mask::<AVX2>(offset, apart) };

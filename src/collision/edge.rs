@@ -33,7 +33,6 @@ use super::batch::{BatchInput, BatchScratch};
 use super::contact::{Contact, SelfDistance};
 use super::distance::{capsule_lower_bound, cylinder_cylinder_bounds};
 use super::margins::Reach;
-use super::shapes::PosedCylinder;
 use super::world::{CollisionWorld, Scratch};
 use crate::robot::lanes::{F4, LANES};
 
@@ -549,10 +548,7 @@ impl CollisionWorld {
             &scratch.joint_rates,
             &mut scratch.pair_weights,
         );
-        scratch.spheres.clear();
-        scratch
-            .spheres
-            .extend(cylinders.iter().map(PosedCylinder::bounding_sphere));
+        self.pose_spheres(cylinders, &mut scratch.spheres);
         // Each pair's margin bound, kept for edges that start here (`ConfigMargins`).
         scratch.pair_margins.clear();
         for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {

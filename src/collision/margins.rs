@@ -53,8 +53,7 @@ impl CollisionWorld {
         let Scratch {
             cylinders, spheres, ..
         } = scratch;
-        spheres.clear();
-        spheres.extend(cylinders.iter().map(PosedCylinder::bounding_sphere));
+        self.pose_spheres(cylinders, spheres);
         let keeps_clearance = |k: usize, cylinder: &PosedCylinder, slot: &CylinderSlot| {
             if let Some(z) = floor
                 && !slot.is_static()
@@ -201,7 +200,7 @@ impl CollisionWorld {
         cylinder: &PosedCylinder,
         limit: f64,
     ) -> Option<PairDistance> {
-        let (centre, reach) = cylinder.bounding_sphere();
+        let (centre, reach) = (cylinder.centre(), self.slots()[k].bounding_radius);
         let mut best: Option<PairDistance> = None;
         for (j, obstacle) in self.active_obstacles() {
             let best_distance = best.map_or(limit, |b| b.distance);

@@ -51,10 +51,13 @@ impl PosedCylinder {
     /// check); both round within an ulp.
     #[inline]
     pub fn bounding_sphere(&self) -> (Point3<f64>, f64) {
-        (
-            self.base + self.axis * (0.5 * self.length),
-            enclosing_radius(self.length, self.radius),
-        )
+        (self.centre(), enclosing_radius(self.length, self.radius))
+    }
+
+    /// The point halfway along the axis: the bounding sphere's centre.
+    #[inline]
+    pub fn centre(&self) -> Point3<f64> {
+        self.base + self.axis * (0.5 * self.length)
     }
 }
 

@@ -43,18 +43,15 @@ pub(super) struct CylinderSlot {
     pub from: f64,
     pub length: f64,
     pub radius: f64,
+    /// The radius of the smallest sphere enclosing the cylinder (see
+    /// [`PosedCylinder::bounding_sphere`]), kept: a root per cylinder and check otherwise.
+    pub bounding_radius: f64,
 }
 
 impl CylinderSlot {
     /// On the base: no joint moves it, and it stands on the floor rather than avoiding it.
     pub fn is_static(&self) -> bool {
         self.frame == 0
-    }
-
-    /// The radius of the smallest sphere enclosing the cylinder (see
-    /// [`PosedCylinder::bounding_sphere`]).
-    pub fn bounding_radius(&self) -> f64 {
-        enclosing_radius(self.length, self.radius)
     }
 }
 
@@ -124,6 +121,7 @@ impl CollisionWorld {
                 from: c.from,
                 length: c.to - c.from,
                 radius: c.radius,
+                bounding_radius: enclosing_radius(c.to - c.from, c.radius),
             })
             .collect();
         let active = active_obstacles(&obstacles, ignored);
@@ -331,6 +329,22 @@ impl CollisionWorld {
             });
         }
         &scratch.cylinders
+    }
+
+    /// The bounding spheres of `cylinders` (posed by [`Self::pose_cylinders`]) into
+    /// `spheres`: [`PosedCylinder::bounding_sphere`] with each slot's kept radius.
+    pub(super) fn pose_spheres(
+        &self,
+        cylinders: &[PosedCylinder],
+        spheres: &mut Vec<(Point3<f64>, f64)>,
+    ) {
+        spheres.clear();
+        spheres.extend(
+            cylinders
+                .iter()
+                .zip(&self.slots)
+                .map(|(cylinder, slot)| (cylinder.centre(), slot.bounding_radius)),
+        );
     }
 }
 
