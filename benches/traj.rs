@@ -3,7 +3,8 @@
 use std::hint::black_box;
 
 use armviz::traj::{
-    EndConditions, MinSnapOptions, RetimeLimits, RetimeOptions, min_jerk, min_snap, retime,
+    EndConditions, JointLimits, MinSnapOptions, RetimeLimits, RetimeOptions, min_jerk, min_snap,
+    retime,
 };
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 
@@ -37,6 +38,36 @@ fn bench(c: &mut Criterion) {
             b.iter(|| min_snap(black_box(&w), black_box(&h), &ends, &options).expect("solvable"))
         });
     }
+    group.finish();
+    // Speed and acceleration limited to the free curve's peaks (sampled 20 times a segment):
+    // its Bézier control points, which the QP bounds, overshoot them, so limit rows are active.
+    let mut group = c.benchmark_group("min_snap_qp_6dof_limits");
+    group.sample_size(10);
+    let n = 200;
+    let (mut w, h) = problem(n);
+    w.iter_mut().flatten().for_each(|q| *q *= 0.3);
+    let free = min_snap(&w, &h, &ends, &options).expect("solvable");
+    let peaks = |order: usize| {
+        let mut peak = vec![0.0f64; 6];
+        for i in 0..=20 * (n - 1) {
+            let d = free.derivative(free.duration() * i as f64 / (20 * (n - 1)) as f64, order);
+            for (p, x) in peak.iter_mut().zip(d) {
+                *p = p.max(x.abs());
+            }
+        }
+        Some(peak)
+    };
+    let limited = MinSnapOptions {
+        limits: JointLimits {
+            velocity: peaks(1),
+            acceleration: peaks(2),
+            ..Default::default()
+        },
+        ..options.clone()
+    };
+    group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+        b.iter(|| min_snap(black_box(&w), black_box(&h), &ends, &limited).expect("feasible"))
+    });
     group.finish();
 }
 

@@ -28,6 +28,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
+use rayon::prelude::*;
 
 use super::{EndConditions, PiecewisePoly, TrajError, bernstein, check_finite, check_positive};
 
@@ -139,10 +140,16 @@ pub fn min_snap<W: AsRef<[f64]>>(
         .collect();
     let qp = build_qp(durations, options.subdivisions, !kinds.is_empty());
     let a_all = constraint_matrix(&qp, &kinds);
+    // The joints' QPs share only the matrices, so they solve in parallel; the first failing
+    // joint is still the one reported.
+    let solutions: Vec<_> = (0..dof)
+        .into_par_iter()
+        .map(|j| solve_joint(&qp, &a_all, &kinds, j, &w, &end, limits))
+        .collect();
     let n = durations.len();
     let mut coeffs = vec![0.0; n * dof * NC];
-    for j in 0..dof {
-        let x = match solve_joint(&qp, &a_all, &kinds, j, &w, &end, limits) {
+    for (j, solution) in solutions.into_iter().enumerate() {
+        let x = match solution {
             Ok(x) => x,
             Err(status) if is_infeasible(status) => {
                 return Err(diagnose(&qp, j, &kinds, &w, &end, limits));
