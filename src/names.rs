@@ -1,6 +1,7 @@
 //! One spelling per value for the small enums that files and the command line name
 //! (`"modified"`, `"z"`, `"rrt-connect"`, `"min-jerk"`): `name`, `Display`, `FromStr` and serde
-//! all read it from the one list given to `spelled!`; and how a number is spelled in a message.
+//! all read it from the one list given to `spelled!`; and how a number is spelled in a message
+//! or the window.
 
 /// `a, b or c`: the names an unknown one is told about.
 pub(crate) fn either(names: &[&str]) -> String {
@@ -18,6 +19,30 @@ pub(crate) fn shown(v: f64) -> String {
         format!("{v:e}")
     } else {
         format!("{v}")
+    }
+}
+
+/// Numbers as people read them: up to `digits` decimals, trailing zeros dropped.
+pub(crate) fn fmt_num(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
+/// `v` with exactly `digits` decimals, never "-0.0": a value that rounds to zero has no sign.
+pub(crate) fn fmt_fixed(v: f64, digits: usize) -> String {
+    unsigned_zero(format!("{v:.digits$}"))
+}
+
+/// A formatted number that reads as zero ("-0", "-0.000") without its minus sign.
+pub(crate) fn unsigned_zero(s: String) -> String {
+    match s.strip_prefix('-') {
+        Some(unsigned) if unsigned.chars().all(|c| c == '0' || c == '.') => unsigned.to_string(),
+        _ => s,
     }
 }
 
@@ -84,7 +109,7 @@ pub(crate) use spelled;
 
 #[cfg(test)]
 mod tests {
-    use super::either;
+    use super::{either, fmt_fixed, fmt_num, unsigned_zero};
 
     #[derive(Debug, Clone, Copy, PartialEq)]
     enum Shape {
@@ -122,5 +147,17 @@ mod tests {
         assert_eq!(either(&["x"]), "x");
         assert_eq!(either(&["x", "y"]), "x or y");
         assert_eq!(either(&["x", "y", "z"]), "x, y or z");
+    }
+
+    #[test]
+    fn numbers_that_read_as_zero_have_no_sign() {
+        assert_eq!(fmt_fixed(-0.0, 1), "0.0");
+        assert_eq!(fmt_fixed(-0.00004, 3), "0.000");
+        assert_eq!(fmt_fixed(-0.0006, 3), "-0.001");
+        assert_eq!(fmt_num(-0.0, 2), "0");
+        assert_eq!(fmt_num(-0.004, 2), "0");
+        assert_eq!(fmt_num(-1.25, 1), "-1.2");
+        assert_eq!(unsigned_zero("-0".into()), "0");
+        assert_eq!(unsigned_zero("-10".into()), "-10");
     }
 }

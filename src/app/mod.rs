@@ -282,7 +282,7 @@ impl ArmvizApp {
         let fits = self
             .live
             .last_ms
-            .is_none_or(|ms| ms <= planner::LIVE_BUDGET_MS);
+            .is_none_or(|ms| ms <= status::LIVE_BUDGET_MS);
         if self.live.enabled && (released || fits) {
             self.request_plan(true);
         }

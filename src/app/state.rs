@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::history::{History, Step};
-use super::panels::fmt_fixed;
 use crate::collision::{Ball, CheckReport, CollisionWorld, balls};
+use crate::names::fmt_fixed;
 use crate::plan::{EventLog, Progress, SearchResult};
 use crate::robot::Robot;
 use crate::scene::{Goal, Planned, Scene};

@@ -5,7 +5,6 @@
 
 use std::time::Duration;
 
-use super::panels::planner::LIVE_BUDGET_MS;
 use super::state::PlanView;
 use crate::plan::ProgressSnapshot;
 
@@ -40,6 +39,9 @@ pub fn plan_name(number: u64, live: bool) -> String {
         format!("plan #{number}")
     }
 }
+
+/// A live replan is requested while dragging only when the last one took less than this.
+pub const LIVE_BUDGET_MS: f64 = 100.0;
 
 /// True when a live plan took longer than a drag may wait for.
 pub fn over_budget(view: &PlanView) -> bool {

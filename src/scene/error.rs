@@ -3,6 +3,9 @@
 //! window can point at the cell and a file error at the line without reading the text back.
 
 use std::fmt;
+use std::ops::Range;
+
+use toml::Spanned;
 
 /// A field of a robot: a robot file's keys, or those of a scene's inline `[robot]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -261,6 +264,62 @@ pub fn one_line(text: &str) -> std::borrow::Cow<'_, str> {
         text.replace('\n', "\\n").replace('\r', "\\r").into()
     } else {
         text.into()
+    }
+}
+
+/// Where the text being validated came from, to place errors.
+pub struct Source<'a> {
+    pub name: &'a str,
+    pub text: &'a str,
+}
+
+impl Source<'_> {
+    fn line(&self, span: &Range<usize>) -> usize {
+        let end = span.start.min(self.text.len());
+        self.text.as_bytes()[..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1
+    }
+
+    /// `error` placed in this file, at the line of `span`.
+    pub(super) fn place(&self, span: Option<Range<usize>>, error: FieldError) -> SceneError {
+        SceneError {
+            file: self.name.to_string(),
+            line: span.map(|s| self.line(&s)),
+            field: Some(error.field),
+            message: error.message,
+        }
+    }
+
+    pub(super) fn at<T>(
+        &self,
+        value: &Spanned<T>,
+        field: Field,
+        message: impl Into<String>,
+    ) -> SceneError {
+        self.place(Some(value.span()), FieldError::new(field, message))
+    }
+
+    /// A TOML or serde error as one line.
+    pub fn toml_error(&self, error: &toml::de::Error) -> SceneError {
+        SceneError {
+            file: self.name.to_string(),
+            line: error.span().map(|s| self.line(&s)),
+            field: None,
+            message: error.message().trim().replace('\n', " "),
+        }
+    }
+
+    /// The number at `value`, when `check` accepts it.
+    pub(super) fn number(
+        &self,
+        value: &Spanned<f64>,
+        field: Field,
+        check: impl FnOnce(f64) -> Result<f64, String>,
+    ) -> Result<f64, SceneError> {
+        check(*value.get_ref()).map_err(|message| self.at(value, field, message))
     }
 }
 

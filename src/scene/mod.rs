@@ -30,7 +30,7 @@ use crate::collision::{Ball, CollisionWorld, WorldOptions, balls};
 use crate::plan::PlannerConfig;
 use crate::robot::{Pose, Robot};
 use crate::traj::Method;
-use validate::Source;
+use error::Source;
 
 /// The seed's clearance, metres.
 pub const DEFAULT_CLEARANCE: f64 = 0.01;

@@ -7,9 +7,8 @@ use std::ops::Range;
 use toml::Spanned;
 
 use super::check::{MAX_JOINTS, check_limits, check_robot, check_rpy, frame_index};
-use super::error::{CylinderField, Field, FieldError, LinkField, RobotField, SceneError};
+use super::error::{CylinderField, Field, FieldError, LinkField, RobotField, SceneError, Source};
 use super::file::{Exact, RobotFile, RobotKeys, RobotSection};
-use super::validate::Source;
 use crate::robot::{Link, LinkCylinder, Pose, Robot, pose_from_rpy};
 
 /// Default joint limits when a link gives none: the seed samples [-π, π].

@@ -1,8 +1,6 @@
 //! Turns parsed TOML into validated models; every error names the file, the line and the key.
 //! Robots are read by `read_robot`; the rest of the scene here.
 
-use std::ops::Range;
-
 use nalgebra::{Matrix3, Rotation3, Translation3};
 use toml::Spanned;
 
@@ -10,7 +8,9 @@ use super::check::{
     MAX_ANGLE, MAX_DURATION, MAX_LENGTH, MAX_OBSTACLES, MAX_RATE, MIN_DT, MIN_RANGE_DEG,
     MIN_STEP_DEG, at_least, check_obstacle, finite, not_negative, positive, within,
 };
-use super::error::{Field, FieldError, ObstacleField, PlannerField, SceneError, TrajectoryField};
+use super::error::{
+    Field, FieldError, ObstacleField, PlannerField, SceneError, Source, TrajectoryField,
+};
 use super::file::{GoalFile, ObstacleFile, PlannerFile, SceneFile, TrajectoryFile, WorldFile};
 use super::read_robot::{RobotResolver, robot_from_section};
 use super::{Goal, JointLimit, Scene, TrajectorySettings};
@@ -19,62 +19,6 @@ use crate::names::shown;
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig};
 use crate::robot::{Pose, Robot};
 use crate::traj::Method;
-
-/// Where the text being validated came from, to place errors.
-pub struct Source<'a> {
-    pub name: &'a str,
-    pub text: &'a str,
-}
-
-impl Source<'_> {
-    fn line(&self, span: &Range<usize>) -> usize {
-        let end = span.start.min(self.text.len());
-        self.text.as_bytes()[..end]
-            .iter()
-            .filter(|&&b| b == b'\n')
-            .count()
-            + 1
-    }
-
-    /// `error` placed in this file, at the line of `span`.
-    pub(super) fn place(&self, span: Option<Range<usize>>, error: FieldError) -> SceneError {
-        SceneError {
-            file: self.name.to_string(),
-            line: span.map(|s| self.line(&s)),
-            field: Some(error.field),
-            message: error.message,
-        }
-    }
-
-    pub(super) fn at<T>(
-        &self,
-        value: &Spanned<T>,
-        field: Field,
-        message: impl Into<String>,
-    ) -> SceneError {
-        self.place(Some(value.span()), FieldError::new(field, message))
-    }
-
-    /// A TOML or serde error as one line.
-    pub fn toml_error(&self, error: &toml::de::Error) -> SceneError {
-        SceneError {
-            file: self.name.to_string(),
-            line: error.span().map(|s| self.line(&s)),
-            field: None,
-            message: error.message().trim().replace('\n', " "),
-        }
-    }
-
-    /// The number at `value`, when `check` accepts it.
-    fn number(
-        &self,
-        value: &Spanned<f64>,
-        field: Field,
-        check: impl FnOnce(f64) -> Result<f64, String>,
-    ) -> Result<f64, SceneError> {
-        check(*value.get_ref()).map_err(|message| self.at(value, field, message))
-    }
-}
 
 fn joint_vector(
     src: &Source,

@@ -10,8 +10,9 @@ use std::time::Duration;
 use egui::{Color32, DragValue, Grid, ProgressBar, Ui};
 use egui_plot::{BoxElem, BoxPlot, BoxSpread, GridMark, Plot};
 
-use super::{ERROR_COLOR, WARN_COLOR, fmt_num};
+use super::{ERROR_COLOR, WARN_COLOR};
 use crate::app::state::Model;
+use crate::names::fmt_num;
 use crate::plan::Algorithm;
 use crate::scene::Scene;
 use crate::scene::bench::{BoxStats, PlannerRuns, percentile, run_query};

@@ -6,12 +6,13 @@
 
 use egui::{DragValue, Grid, RichText, Slider, Ui};
 
-use super::{fixed_line, fmt_fixed, fmt_num, named_button};
+use super::{fixed_line, named_button};
 use crate::app::jog::{Direction, JogFrame, reach, rpy_deg, stepped_pose};
 use crate::app::replay::{Mode, Replay};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone};
 use crate::collision::CheckReport;
+use crate::names::{fmt_fixed, fmt_num};
 use crate::robot::Robot;
 use crate::scene::Goal;
 

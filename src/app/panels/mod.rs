@@ -22,6 +22,7 @@ use std::ops::RangeInclusive;
 use egui::{Align, Color32, ComboBox, DragValue, Label, Layout, Response, RichText, Ui, Vec2};
 
 use crate::app::status::{Message, Tone};
+use crate::names::unsigned_zero;
 
 pub const ERROR_COLOR: Color32 = Color32::from_rgb(235, 90, 80);
 pub const OK_COLOR: Color32 = Color32::from_rgb(110, 200, 130);
@@ -146,30 +147,6 @@ pub fn named_button(ui: &mut Ui, text: &str, name: &str) -> Response {
     ui.button(text).on_hover_text(name).accessible_name(name)
 }
 
-/// Numbers as people read them: up to `digits` decimals, trailing zeros dropped.
-pub fn fmt_num(v: f64, digits: usize) -> String {
-    let s = format!("{v:.digits$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        &s
-    };
-    if s == "-0" { "0".into() } else { s.into() }
-}
-
-/// `v` with exactly `digits` decimals, never "-0.0": a value that rounds to zero has no sign.
-pub fn fmt_fixed(v: f64, digits: usize) -> String {
-    unsigned_zero(format!("{v:.digits$}"))
-}
-
-/// A formatted number that reads as zero ("-0", "-0.000") without its minus sign.
-pub fn unsigned_zero(s: String) -> String {
-    match s.strip_prefix('-') {
-        Some(unsigned) if unsigned.chars().all(|c| c == '0' || c == '.') => unsigned.to_string(),
-        _ => s,
-    }
-}
-
 /// A message's colour on the dark theme (`None`: the ordinary text colour).
 pub fn tone_color(tone: Tone) -> Option<Color32> {
     match tone {
@@ -195,21 +172,4 @@ pub fn fixed_line(ui: &mut Ui, width: f32, message: Option<&Message>) {
         }
         ui.add(Label::new(text).truncate());
     });
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_that_read_as_zero_have_no_sign() {
-        assert_eq!(fmt_fixed(-0.0, 1), "0.0");
-        assert_eq!(fmt_fixed(-0.00004, 3), "0.000");
-        assert_eq!(fmt_fixed(-0.0006, 3), "-0.001");
-        assert_eq!(fmt_num(-0.0, 2), "0");
-        assert_eq!(fmt_num(-0.004, 2), "0");
-        assert_eq!(fmt_num(-1.25, 1), "-1.2");
-        assert_eq!(unsigned_zero("-0".into()), "0");
-        assert_eq!(unsigned_zero("-10".into()), "-10");
-    }
 }

@@ -2,10 +2,11 @@
 
 use egui::{DragValue, Grid, RichText, ScrollArea, Ui};
 
-use super::{Setting, drag_cell, drag_row, fixed_line, fmt_fixed, fmt_num, named_button};
+use super::{Setting, drag_cell, drag_row, fixed_line, named_button};
 use crate::app::state::Model;
 use crate::app::status::{Message, Tone};
 use crate::collision::Ball;
+use crate::names::{fmt_fixed, fmt_num};
 use crate::scene::Goal;
 
 /// Rows the obstacle list shows before it scrolls.

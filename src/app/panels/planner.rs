@@ -4,9 +4,10 @@ use std::time::Duration;
 
 use egui::{Grid, Ui};
 
-use super::{Setting, choice_row, drag_row, fixed_line, fmt_num};
+use super::{Setting, choice_row, drag_row, fixed_line};
 use crate::app::state::Model;
-use crate::app::status::{Message, Tone, over_budget, plan_name};
+use crate::app::status::{LIVE_BUDGET_MS, Message, Tone, over_budget, plan_name};
+use crate::names::fmt_num;
 use crate::plan::{Algorithm, MAX_ITERATIONS, PlannerConfig, ProgressSnapshot, path_length};
 use crate::scene::{MIN_RANGE_DEG, MIN_STEP_DEG};
 
@@ -43,9 +44,6 @@ pub struct Live {
     /// The last live plan's wall time, ms: it decides whether a drag step replans.
     pub last_ms: Option<f64>,
 }
-
-/// A live replan is requested while dragging only when the last one took less than this.
-pub const LIVE_BUDGET_MS: f64 = 100.0;
 
 pub fn show(
     ui: &mut Ui,

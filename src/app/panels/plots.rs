@@ -7,10 +7,10 @@ use std::ops::RangeInclusive;
 use egui::{Color32, ComboBox, Sense, Ui};
 use egui_plot::{GridInput, GridMark, HLine, Line, LineStyle, Plot, VLine};
 
-use super::fmt_fixed;
 use super::replay::rgba;
 use crate::app::replay::Replay;
 use crate::app::state::Model;
+use crate::names::fmt_fixed;
 use crate::render::palette;
 use crate::traj::Sample;
 

@@ -2,9 +2,10 @@
 
 use egui::{DragValue, RichText, Slider, Ui};
 
-use super::{fmt_fixed, fmt_num, named_button};
+use super::named_button;
 use crate::app::replay::{Mode, Replay};
 use crate::app::state::PlanView;
+use crate::names::{fmt_fixed, fmt_num};
 use crate::plan::Outcome;
 use crate::render::{Rgba, palette};
 

@@ -5,9 +5,10 @@
 
 use egui::{ComboBox, DragValue, Grid, RichText, TextEdit, Ui};
 
-use super::{ERROR_COLOR, fmt_num, named_button};
+use super::{ERROR_COLOR, named_button};
 use crate::app::state::Model;
 use crate::collision::{Uncovered, allowed_pairs, fit_cylinders_to_links, uncovered_links};
+use crate::names::fmt_num;
 use crate::robot::{Axis, Convention, Link, LinkCylinder, Robot, pose_from_rpy};
 use crate::scene::{BaseField, CylinderField, LinkField, RobotField, check_robot};
 

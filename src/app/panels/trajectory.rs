@@ -3,8 +3,9 @@
 
 use egui::{Grid, Ui};
 
-use super::{Setting, choice_row, drag_row, fmt_num};
+use super::{Setting, choice_row, drag_row};
 use crate::app::state::Model;
+use crate::names::fmt_num;
 use crate::scene::{JointLimit, MIN_DT, TrajectorySettings};
 use crate::traj::Method;
 

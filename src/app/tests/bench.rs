@@ -4,7 +4,7 @@
 use egui_kittest::kittest::Queryable;
 
 use super::{harness, seed, step_until};
-use crate::app::panels::fmt_num;
+use crate::names::fmt_num;
 use crate::plan::Algorithm;
 use crate::scene::bench::{percentile, run_query};
 

@@ -9,10 +9,10 @@ use glam::Vec3;
 
 use super::{harness, harness_stepping, plan_and_pause, scratch, seed, step_until};
 use crate::app::ArmvizApp;
-use crate::app::panels::fmt_fixed;
 use crate::app::replay::Mode;
 use crate::app::viewport::{MIN_DISTANCE, ZOOM_STEP};
 use crate::collision::{Ball, CollisionWorld, balls};
+use crate::names::fmt_fixed;
 
 /// Seconds of egui's clock, which the harness moves on by its step each frame.
 fn clock(h: &Harness<'_, ArmvizApp>) -> f64 {
