@@ -17,6 +17,5 @@ pub use check::CheckReport;
 pub use contact::{Contact, FloorDistance, PairDistance, SelfDistance};
 pub use coverage::{Uncovered, fit_cylinders_to_links, uncovered_links};
 pub use edge::{ConfigMargins, EdgeReport, EdgeScratch, EdgeVerdict};
-pub use self_pairs::allowed_pairs;
 pub use shapes::{Ball, Obstacle, PosedCylinder};
-pub use world::{CollisionWorld, Scratch, WorldOptions, balls};
+pub use world::{CollisionWorld, Scratch, WorldOptions, allowed_pairs, balls};

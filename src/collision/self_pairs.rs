@@ -33,7 +33,7 @@
 //! distance is the same in every configuration (the shoulder housing and the column).
 
 use super::distance::cylinder_cylinder_distance;
-use super::world::CollisionWorld;
+use super::shapes::PosedCylinder;
 use crate::robot::lanes::{self, F4};
 use crate::robot::{Axis, Convention, Robot};
 
@@ -225,27 +225,30 @@ fn pairs_on_different_frames(robot: &Robot) -> impl Iterator<Item = [usize; 2]> 
 }
 
 /// The pairs on different frames that are not checked: `robot.allowed_pairs` when given,
-/// else those closer than `clearance` at q = 0.
-pub fn allowed_pairs(robot: &Robot, clearance: f64) -> Vec<[usize; 2]> {
+/// else those closer than `clearance` with the cylinders `at_zero` (posed at q = 0).
+pub(super) fn allowed_pairs_at_zero(
+    robot: &Robot,
+    at_zero: &[PosedCylinder],
+    clearance: f64,
+) -> Vec<[usize; 2]> {
     let candidates = pairs_on_different_frames(robot);
     match &robot.allowed_pairs {
         Some(list) => candidates
             .filter(|[a, b]| list.iter().any(|p| p == &[*a, *b] || p == &[*b, *a]))
             .collect(),
-        None => {
-            let world = CollisionWorld::new(robot.clone(), Vec::new(), &[], clearance);
-            let mut scratch = Default::default();
-            let posed = world.pose_cylinders(&vec![0.0; robot.dof()], &mut scratch);
-            candidates
-                .filter(|&[a, b]| cylinder_cylinder_distance(&posed[a], &posed[b]) < clearance)
-                .collect()
-        }
+        None => candidates
+            .filter(|&[a, b]| cylinder_cylinder_distance(&at_zero[a], &at_zero[b]) < clearance)
+            .collect(),
     }
 }
 
-/// Every checked pair of the world's robot with its motion-bound radii.
-pub(super) fn checked_pairs(world: &CollisionWorld, allowed: &[[usize; 2]]) -> Vec<CheckedPair> {
-    let robot = world.robot();
+/// Every checked pair of `robot` with its motion-bound radii; `motion_radius[k][j]` bounds
+/// how far joint j moves cylinder k's points (the world's table).
+pub(super) fn checked_pairs(
+    robot: &Robot,
+    motion_radius: &[Vec<f64>],
+    allowed: &[[usize; 2]],
+) -> Vec<CheckedPair> {
     pairs_on_different_frames(robot)
         .filter(|pair| !allowed.contains(pair))
         .map(|[a, b]| {
@@ -277,7 +280,7 @@ pub(super) fn checked_pairs(world: &CollisionWorld, allowed: &[[usize; 2]]) -> V
                 upper_radius: joints
                     .map(|j| {
                         if counts(j) {
-                            world.motion_radius(upper, j)
+                            motion_radius[upper][j]
                         } else {
                             0.0
                         }

@@ -158,11 +158,11 @@ impl CollisionWorld {
         self.pairs.clear();
         self.still_pairs.clear();
         if options.self_collision {
-            self.allowed = self_pairs::allowed_pairs(&self.robot, self.clearance);
             let at_zero = self
                 .pose_cylinders(&vec![0.0; self.robot.dof()], &mut Scratch::default())
                 .to_vec();
-            for pair in self_pairs::checked_pairs(&self, &self.allowed) {
+            self.allowed = self_pairs::allowed_pairs_at_zero(&self.robot, &at_zero, self.clearance);
+            for pair in self_pairs::checked_pairs(&self.robot, &self.motion_radius, &self.allowed) {
                 self.checked.push(pair.cylinders);
                 // A still pair's distance at q = 0 is its distance everywhere.
                 let still = pair.is_still().then(|| {
@@ -346,6 +346,16 @@ impl CollisionWorld {
                 .map(|(cylinder, slot)| (cylinder.centre(), slot.bounding_radius)),
         );
     }
+}
+
+/// The pairs of `robot`'s cylinders on different frames that are not checked:
+/// `robot.allowed_pairs` when given, else those closer than `clearance` at q = 0 (the
+/// cylinders of a joint housing that touch by design).
+pub fn allowed_pairs(robot: &Robot, clearance: f64) -> Vec<[usize; 2]> {
+    let world = CollisionWorld::new(robot.clone(), Vec::new(), &[], clearance);
+    let mut scratch = Scratch::default();
+    let at_zero = world.pose_cylinders(&vec![0.0; robot.dof()], &mut scratch);
+    self_pairs::allowed_pairs_at_zero(robot, at_zero, clearance)
 }
 
 /// The obstacles not in `ignored`, with their indices.
