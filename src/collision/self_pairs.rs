@@ -243,7 +243,7 @@ pub(super) fn allowed_pairs_at_zero(
 }
 
 /// Every checked pair of `robot` with its motion-bound radii; `motion_radius[k][j]` bounds
-/// how far joint j moves cylinder k's points (the world's table).
+/// the distance of cylinder k's points from joint j's axis (the world's table).
 pub(super) fn checked_pairs(
     robot: &Robot,
     motion_radius: &[Vec<f64>],
