@@ -1,7 +1,9 @@
 //! Planners on the shipped scenes, checked by an independent dense sweep; proven edges; the
 //! event log; the goal-steered RRT's parameters; failures.
 
-use armviz::collision::{Ball, CollisionWorld, ConfigMargins, EdgeScratch, EdgeVerdict, balls};
+use armviz::collision::{
+    Ball, CollisionWorld, ConfigMargins, EdgeScratch, EdgeVerdict, WorldOptions, balls,
+};
 use armviz::plan::{
     Algorithm, Failure, NearestIndex, Outcome, PlannerConfig, Prover, Sampler, distance,
     path_length, search, shorten,
@@ -233,10 +235,21 @@ fn same_seed_same_result_bit_for_bit() {
         let mut s = scene.clone();
         s.planner.algorithm = algorithm;
         let a = s.plan().expect("solves");
+        // Provers reuse their thread's buffers: a plan in another world between the two
+        // (balls only: no self pairs, other balls) and one on a fresh thread change nothing.
+        let mut other = builtin_scene("narrow").unwrap();
+        other.world = WorldOptions::BALLS_ONLY;
+        other.plan().expect("solves");
         let b = s.plan().expect("solves");
-        assert_eq!(a.path, b.path);
-        assert_eq!(a.shortened, b.shortened);
-        assert_eq!(a.search.log, b.search.log);
+        let fresh = std::thread::scope(|scope| scope.spawn(|| s.plan()).join())
+            .expect("plans")
+            .expect("solves");
+        for other in [&b, &fresh] {
+            assert_eq!(a.path, other.path);
+            assert_eq!(a.shortened, other.shortened);
+            assert_eq!(a.search.log, other.search.log);
+            assert_eq!(a.search.stats, other.search.stats);
+        }
         s.planner.seed += 1;
         let c = s.plan().expect("solves");
         assert_ne!(

@@ -1,6 +1,7 @@
 //! What the planners share: the proven-edge checker with its counters, sampling inside the
 //! limits, and the outcome types.
 
+use std::cell::Cell;
 use std::fmt;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
@@ -26,7 +27,7 @@ impl<'w> Prover<'w> {
     pub fn new(world: &'w CollisionWorld) -> Self {
         Self {
             world,
-            scratch: EdgeScratch::default(),
+            scratch: SPARE_SCRATCH.take(),
             node_margins: Vec::new(),
             checks: 0,
             edges: 0,
@@ -89,6 +90,19 @@ impl<'w> Prover<'w> {
             collision_checks: self.checks,
             edges: self.edges,
         }
+    }
+}
+
+thread_local! {
+    /// The buffers of the last prover this thread dropped, for the next one: a search of a
+    /// few dozen checks (the seed scene's) spent a sixth of its time growing them from empty.
+    /// Every proof sets what it reads, so what they held before does not matter.
+    static SPARE_SCRATCH: Cell<EdgeScratch> = Cell::new(EdgeScratch::default());
+}
+
+impl Drop for Prover<'_> {
+    fn drop(&mut self) {
+        SPARE_SCRATCH.set(std::mem::take(&mut self.scratch));
     }
 }
 
