@@ -14,7 +14,7 @@ use super::config::PlannerConfig;
 use super::events::{EventLog, NO_NODE, Refusal};
 use super::metric::JointMetric;
 use super::nearest::NearestIndex;
-use super::search::{Nearest, Progress, SearchResult, SearchRun, branch, distance};
+use super::search::{Failure, Nearest, Progress, SearchResult, SearchRun, branch, distance};
 use crate::collision::CollisionWorld;
 
 /// The two trees of a bidirectional search, their nodes kept in the run's log.
@@ -46,13 +46,14 @@ impl Trees {
     }
 }
 
-/// Grows two trees from `start` and `goal` until they meet or the iterations are spent.
+/// Grows two trees from `start` and `goal` until they meet or the iterations are spent; the
+/// failure of an endpoint that collides.
 pub(super) fn connect_trees(
     run: &mut SearchRun,
     start: &[f64],
     goal: &[f64],
     config: &PlannerConfig,
-) -> Trees {
+) -> Result<Trees, Failure> {
     let dof = run.log.dof;
     let metric = JointMetric::of(run.prover.world);
     // Kept across iterations: the configurations an iteration steers between, and one in the
@@ -70,8 +71,9 @@ pub(super) fn connect_trees(
         tree.insert(&scaled, root);
     }
     let reach = metric.joint_reach(config.range, &run.prover.world.robot().limits());
-    for root in roots {
-        run.prover.measure_root(&run.log, root, &reach);
+    let proven_free = roots.map(|root| run.prover.measure_root(&run.log, root, &reach));
+    if let Some(failure) = run.colliding_endpoint(start, goal, proven_free) {
+        return Err(failure);
     }
     let mut joined: Option<(u32, u32)> = None;
     let mut active = 0usize;
@@ -140,12 +142,12 @@ pub(super) fn connect_trees(
         }
         active = next_tree(&trees, active, refused_in_a_row);
     }
-    Trees {
+    Ok(Trees {
         index: trees,
         roots,
         joined,
         metric,
-    }
+    })
 }
 
 /// Refused extensions in a row after which the other tree takes a turn, however small the
@@ -175,7 +177,10 @@ pub fn rrt_connect(
     progress: Option<&Progress>,
 ) -> SearchResult {
     let mut run = SearchRun::new(world, config, progress);
-    let trees = connect_trees(&mut run, start, goal, config);
+    let trees = match connect_trees(&mut run, start, goal, config) {
+        Ok(trees) => trees,
+        Err(failure) => return SearchResult::refused(failure, start.len()),
+    };
     let found = match trees.joined {
         Some((start_side, goal_side)) => {
             let mut path = branch(&run.log, &run.log.first_parent, start_side);

@@ -25,8 +25,10 @@ use crate::collision::CollisionWorld;
 /// Random shortcut attempts after the greedy pass.
 pub const SHORTCUT_ROUNDS: usize = 200;
 
-/// Refuses endpoints outside the limits or in collision.
-fn check_endpoints(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Result<(), Failure> {
+/// The endpoints inside the joint limits. Whether they collide the planners check once they
+/// have measured their roots' margins (`SearchRun::colliding_endpoint`), which mostly
+/// settle it.
+fn check_limits(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Result<(), Failure> {
     let robot = world.robot();
     let outside = |q: &[f64]| {
         q.iter()
@@ -39,16 +41,9 @@ fn check_endpoints(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Resul
     if let Some(j) = outside(goal) {
         return Err(Failure::GoalOutsideLimits(j));
     }
-    if let Some(contact) = world.first_violation(start) {
-        return Err(Failure::StartCollides(contact, world.clearance()));
-    }
-    if let Some(contact) = world.first_violation(goal) {
-        return Err(Failure::GoalCollides(contact, world.clearance()));
-    }
     Ok(())
 }
 
-/// Runs the configured planner from `start` to `goal`.
 pub fn search(
     world: &CollisionWorld,
     start: &[f64],
@@ -66,13 +61,8 @@ pub fn search_reporting(
     config: &PlannerConfig,
     progress: Option<&Progress>,
 ) -> SearchResult {
-    if let Err(failure) = check_endpoints(world, start, goal) {
-        return SearchResult {
-            path: Err(failure),
-            log: EventLog::new(start.len()),
-            stats: SearchStats::default(),
-            cost_history: Vec::new(),
-        };
+    if let Err(failure) = check_limits(world, start, goal) {
+        return SearchResult::refused(failure, start.len());
     }
     match config.algorithm {
         Algorithm::Rrt => rrt::goal_steered_rrt(world, start, goal, config, progress),

@@ -28,7 +28,7 @@ fn arm_weighted_gap(q: &[f64], goal: &[f64]) -> f64 {
         .sum()
 }
 
-/// Runs the goal-steered RRT from `start` to `goal` (both already checked free).
+/// Runs the goal-steered RRT from `start` to `goal` (both within the limits).
 pub fn goal_steered_rrt(
     world: &CollisionWorld,
     start: &[f64],
@@ -43,7 +43,10 @@ pub fn goal_steered_rrt(
     index.insert(start, root);
     // A step is `step` times the sum of two unit vectors, one scaled by Kp.
     let reach = vec![config.step * (1.0 + config.kp.abs()); robot.dof()];
-    run.prover.measure_root(&run.log, root, &reach);
+    let start_free = run.prover.measure_root(&run.log, root, &reach);
+    if let Some(failure) = run.colliding_endpoint(start, goal, [start_free, false]) {
+        return SearchResult::refused(failure, robot.dof());
+    }
 
     let goal_direction = unit(
         &start

@@ -66,12 +66,15 @@ impl<'w> Prover<'w> {
     /// Measures and keeps the margins of a node no edge reached, a root, for edges that move
     /// joint j by up to `joint_reach[j]`: 11–50 % of a search's edges start at one (a third on
     /// narrow, counted on the shipped scenes), and each checked it again.
-    pub fn measure_root(&mut self, log: &EventLog, node: u32, joint_reach: &[f64]) {
+    /// True when the margins show the root free (a root they do not show free may still be).
+    pub fn measure_root(&mut self, log: &EventLog, node: u32, joint_reach: &[f64]) -> bool {
         self.checks += 1;
         let margins =
             self.world
                 .margins_at(log.node(node as usize), joint_reach, &mut self.scratch);
+        let free = margins.is_some();
         self.keep(node, margins);
+        free
     }
 
     fn keep(&mut self, node: u32, margins: Option<ConfigMargins>) {
@@ -251,6 +254,18 @@ pub struct SearchResult {
     pub cost_history: Vec<(u64, f64)>,
 }
 
+impl SearchResult {
+    /// A search refused before it began: nothing logged, nothing counted.
+    pub(super) fn refused(failure: Failure, dof: usize) -> Self {
+        Self {
+            path: Err(failure),
+            log: EventLog::new(dof),
+            stats: SearchStats::default(),
+            cost_history: Vec::new(),
+        }
+    }
+}
+
 /// The node of a failed search that came nearest the goal, and its distance to the goal.
 pub(super) struct Nearest {
     pub q: Vec<f64>,
@@ -330,6 +345,23 @@ impl<'w> SearchRun<'w> {
             sampler: Sampler::new(config.seed, world.robot().limits()),
             progress,
         }
+    }
+
+    /// The failure of the first endpoint, start then goal, that collides;
+    /// `proven_free[i]`: its root's margins showed endpoint i free, which saves its check (two
+    /// were a sixteenth of a short search with the world).
+    pub(super) fn colliding_endpoint(
+        &self,
+        start: &[f64],
+        goal: &[f64],
+        proven_free: [bool; 2],
+    ) -> Option<Failure> {
+        let world = self.prover.world;
+        let contact = |q: &[f64], proven: bool| (!proven).then(|| world.first_violation(q))?;
+        if let Some(contact) = contact(start, proven_free[0]) {
+            return Some(Failure::StartCollides(contact, world.clearance()));
+        }
+        contact(goal, proven_free[1]).map(|c| Failure::GoalCollides(c, world.clearance()))
     }
 
     /// Publishes the iterations and nodes so far; planners call it once an iteration and stop

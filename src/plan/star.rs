@@ -300,7 +300,10 @@ pub fn rrt_star(
     let mut run = SearchRun::new(world, config, progress);
     // Bidirectional first: RRT-Connect finds a first path where RRT*'s single tree would
     // wander, then RRT* improves it within the rest of the budget.
-    let trees = connect_trees(&mut run, start, goal, config);
+    let trees = match connect_trees(&mut run, start, goal, config) {
+        Ok(trees) => trees,
+        Err(failure) => return SearchResult::refused(failure, start.len()),
+    };
     let Some(joined) = trees.joined else {
         let nearest = trees.nearest_to(&run.log, goal);
         return run.finish(Err(nearest), Vec::new());
