@@ -194,12 +194,13 @@ impl CollisionWorld {
             }
             margins.push(least);
         }
+        self.pose_spheres(cylinders, &mut scratch.spheres);
         let mut pairs = Vec::with_capacity(self.pairs().len());
         for (pair, &w) in self.pairs().iter().zip(&scratch.pair_weights) {
             let [a, b] = pair.cylinders.map(|k| &cylinders[k]);
             let enough = clearance + w;
-            let ((centre_a, reach_a), (centre_b, reach_b)) =
-                (a.bounding_sphere(), b.bounding_sphere());
+            let [(centre_a, reach_a), (centre_b, reach_b)] =
+                pair.cylinders.map(|k| scratch.spheres[k]);
             // Two lower bounds, neither always the larger: the bounding spheres hold the
             // cylinders but not the capsules, which reach past the caps.
             let spheres = (centre_a - centre_b).norm() - reach_a - reach_b;
