@@ -44,6 +44,7 @@ fn check_limits(world: &CollisionWorld, start: &[f64], goal: &[f64]) -> Result<(
     Ok(())
 }
 
+/// Runs the configured planner from `start` to `goal`.
 pub fn search(
     world: &CollisionWorld,
     start: &[f64],

@@ -45,7 +45,7 @@ pub fn goal_steered_rrt(
     let reach = vec![config.step * (1.0 + config.kp.abs()); robot.dof()];
     let start_free = run.prover.measure_root(&run.log, root, &reach);
     if let Some(failure) = run.colliding_endpoint(start, goal, [start_free, false]) {
-        return SearchResult::refused(failure, robot.dof());
+        return SearchResult::refused(failure, start.len());
     }
 
     let goal_direction = unit(

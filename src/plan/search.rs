@@ -27,7 +27,7 @@ impl<'w> Prover<'w> {
     pub fn new(world: &'w CollisionWorld) -> Self {
         Self {
             world,
-            scratch: SPARE_SCRATCH.take(),
+            scratch: SPARE_SCRATCH.try_with(Cell::take).unwrap_or_default(),
             node_margins: Vec::new(),
             checks: 0,
             edges: 0,
@@ -105,7 +105,9 @@ thread_local! {
 
 impl Drop for Prover<'_> {
     fn drop(&mut self) {
-        SPARE_SCRATCH.set(std::mem::take(&mut self.scratch));
+        let scratch = std::mem::take(&mut self.scratch);
+        // A thread already tearing down its locals keeps nothing.
+        let _ = SPARE_SCRATCH.try_with(|spare| spare.set(scratch));
     }
 }
 
