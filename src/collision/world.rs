@@ -158,9 +158,7 @@ impl CollisionWorld {
         self.pairs.clear();
         self.still_pairs.clear();
         if options.self_collision {
-            let at_zero = self
-                .pose_cylinders(&vec![0.0; self.robot.dof()], &mut Scratch::default())
-                .to_vec();
+            let at_zero = self.cylinders_at_zero();
             self.allowed = self_pairs::allowed_pairs_at_zero(&self.robot, &at_zero, self.clearance);
             for pair in self_pairs::checked_pairs(&self.robot, &self.motion_radius, &self.allowed) {
                 self.checked.push(pair.cylinders);
@@ -266,9 +264,7 @@ impl CollisionWorld {
 
     /// [`Self::fixed_nearest`] of the current obstacles.
     fn nearest_to_fixed(&self) -> Vec<Option<Option<PairDistance>>> {
-        let mut scratch = Scratch::default();
-        let cylinders = self.pose_cylinders(&vec![0.0; self.robot.dof()], &mut scratch);
-        cylinders
+        self.cylinders_at_zero()
             .iter()
             .zip(&self.motion_radius)
             .enumerate()
@@ -312,6 +308,13 @@ impl CollisionWorld {
         &self.pair_radii
     }
 
+    /// Every cylinder posed at q = 0, where the world finds what no joint can change.
+    fn cylinders_at_zero(&self) -> Vec<PosedCylinder> {
+        let mut scratch = Scratch::default();
+        self.pose_cylinders(&vec![0.0; self.robot.dof()], &mut scratch)
+            .to_vec()
+    }
+
     /// Poses every cylinder at `q` into `scratch`.
     pub fn pose_cylinders<'s>(&self, q: &[f64], scratch: &'s mut Scratch) -> &'s [PosedCylinder] {
         scratch.frames.resize(self.robot.dof(), Pose::identity());
@@ -353,9 +356,7 @@ impl CollisionWorld {
 /// cylinders of a joint housing that touch by design).
 pub fn allowed_pairs(robot: &Robot, clearance: f64) -> Vec<[usize; 2]> {
     let world = CollisionWorld::new(robot.clone(), Vec::new(), &[], clearance);
-    let mut scratch = Scratch::default();
-    let at_zero = world.pose_cylinders(&vec![0.0; robot.dof()], &mut scratch);
-    self_pairs::allowed_pairs_at_zero(robot, at_zero, clearance)
+    self_pairs::allowed_pairs_at_zero(robot, &world.cylinders_at_zero(), clearance)
 }
 
 /// The obstacles not in `ignored`, with their indices.

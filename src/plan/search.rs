@@ -65,8 +65,8 @@ impl<'w> Prover<'w> {
 
     /// Measures and keeps the margins of a node no edge reached, a root, for edges that move
     /// joint j by up to `joint_reach[j]`: 11–50 % of a search's edges start at one (a third on
-    /// narrow, counted on the shipped scenes), and each checked it again.
-    /// True when the margins show the root free (a root they do not show free may still be).
+    /// narrow, counted on the shipped scenes), and each checked it again. True when the
+    /// margins show the root free (a root they do not show free may still be).
     pub fn measure_root(&mut self, log: &EventLog, node: u32, joint_reach: &[f64]) -> bool {
         self.checks += 1;
         let margins =
@@ -97,9 +97,9 @@ impl<'w> Prover<'w> {
 }
 
 thread_local! {
-    /// The buffers of the last prover this thread dropped, for the next one: a search of a
-    /// few dozen checks (the seed scene's) spent a sixth of its time growing them from empty.
-    /// Every proof sets what it reads, so what they held before does not matter.
+    /// The buffers of the last prover this thread dropped, for the next one: growing them from
+    /// empty was a tenth of a seed-scene search (a few dozen checks). Every proof sets what it
+    /// reads, so what they held before does not matter.
     static SPARE_SCRATCH: Cell<EdgeScratch> = Cell::new(EdgeScratch::default());
 }
 
